@@ -1,0 +1,34 @@
+# Two commands do all the set-up: `make lab` opens the tutorials, `make test` runs every test.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+LAB_ARGS ?=
+
+.PHONY: lab test test-fast bench clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[notebook,test]"
+	touch $(STAMP)
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab notebooks/ $(LAB_ARGS)
+
+# pytest on tests/ and the doctests of symoro/, the generated-code compile tests, the
+# tutorial notebooks under nbval, and the JupyterLab browser test (skipped without Chromium
+# unless SYMORO_REQUIRE_BROWSER=1).
+test: $(STAMP)
+	$(BIN)/python -m pytest tests symoro
+	$(BIN)/python -m pytest --nbval notebooks --nbval-current-env \
+		--nbval-sanitize-with notebooks/nbval_sanitize.cfg -p no:cacheprovider -o addopts=""
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest tests symoro -m "not browser" -x -q
+
+bench: $(STAMP)
+	for b in benchmarks/bench_*.py; do $(BIN)/python $$b || exit 1; done
+
+clean:
+	rm -rf $(VENV) build *.egg-info

@@ -1,0 +1,178 @@
+"""The equation system: the customised symbolic method of SYMORO (guide §3.5.1).
+
+Every step of a recursion (a rotation, ω, ω̇, a wrench…) is written as short equations whose
+non-trivial right-hand sides are replaced by fresh named symbols, so that expressions never
+grow and the cost of a model grows linearly with the number of links.  Exact zeros and ±1 of
+the parameters simply vanish from the products SymPy forms.
+
+:class:`EquationSystem` is the builder used by every model; it produces a
+:class:`symoro.core.model.Model`.
+
+Examples
+--------
+>>> import sympy
+>>> a, b = sympy.symbols("a b", real=True)
+>>> es = EquationSystem()
+>>> x = es.assign("X1", a*b + 1)
+>>> es.assign("X2", a*b + 1) is x          # the same expression reuses the same name
+True
+>>> es.assign("X3", -a*b - 1)              # so does its opposite
+-X1
+>>> es.assign("X4", -b)                    # atoms and ±atoms stay unnamed
+-b
+>>> es.equations
+[(X1, a*b + 1)]
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Iterable, Mapping, Sequence
+
+import sympy
+
+from symoro.core.trig import TrigNamer
+
+if TYPE_CHECKING:
+    from symoro.core.model import Model
+
+__all__ = ["EquationSystem", "as_basic", "is_trivial"]
+
+
+def as_basic(value: object) -> sympy.Basic:
+    """SymPy objects pass through; Python ints and floats become SymPy numbers."""
+    if isinstance(value, sympy.Basic):
+        return value
+    if isinstance(value, bool):
+        return sympy.Integer(int(value))
+    if isinstance(value, int):
+        return sympy.Integer(value)
+    if isinstance(value, float):
+        return sympy.Float(value)
+    raise TypeError(f"expected a SymPy expression or a number, got {value!r}")
+
+
+def is_trivial(expr: sympy.Basic) -> bool:
+    """Numbers, symbols and their opposites are never given a name of their own."""
+    if expr.is_Atom:
+        return True
+    if expr.is_Mul and len(expr.args) == 2:
+        first, second = expr.args
+        return first == -1 and second.is_Atom
+    return False
+
+
+class EquationSystem:
+    """An ordered list of ``symbol = expression`` built during a recursion.
+
+    Parameters
+    ----------
+    joint_index:
+        Joint variable -> joint number, so that ``cos(th2 + th3)`` is named ``C23``.
+    wide:
+        Use a separator in indexed names (robots of ten frames or more).
+    reserved:
+        Names already taken by the model's inputs: intermediate variables never shadow them.
+    """
+
+    def __init__(self, joint_index: Mapping[sympy.Symbol, int] | None = None, *,
+                 wide: bool = False, reserved: Iterable[str] = ()) -> None:
+        self.wide = wide
+        self.equations: list[tuple[sympy.Symbol, sympy.Expr]] = []
+        self.outputs: list[sympy.Symbol] = []
+        self._known: dict[sympy.Expr, sympy.Symbol] = {}
+        self._names: set[str] = set(reserved)
+        self._trig = TrigNamer(joint_index, wide)
+
+    # -- names --------------------------------------------------------------------------
+    def reserve(self, names: Iterable[str]) -> None:
+        self._names.update(names)
+
+    def fresh(self, name: str) -> sympy.Symbol:
+        """A new symbol named ``name``, or ``name_2``… if that name is taken."""
+        candidate, k = name, 1
+        while candidate in self._names:
+            k += 1
+            candidate = f"{name}_{k}"
+        self._names.add(candidate)
+        return sympy.Symbol(candidate, real=True)
+
+    def name(self, base: str, *indices: int) -> str:
+        from symoro.robot import indexed_name
+
+        return indexed_name(base, *indices, wide=self.wide)
+
+    # -- building -----------------------------------------------------------------------
+    def assign(self, name: str, expr: sympy.Expr) -> sympy.Expr:
+        """An expression equal to ``expr``: itself if trivial, else a (re)used symbol."""
+        expr = as_basic(expr)
+        if is_trivial(expr):
+            return expr
+        known = self._known.get(expr)
+        if known is not None:
+            return known
+        known = self._known.get(-expr)
+        if known is not None:
+            return -known
+        return self._define(self.fresh(name), expr)
+
+    def define(self, name: str, expr: sympy.Expr) -> sympy.Symbol:
+        """Always write an equation ``name = expr`` (for quantities the user asked for)."""
+        return self._define(self.fresh(name), as_basic(expr))
+
+    def _define(self, symbol: sympy.Symbol, expr: sympy.Expr) -> sympy.Symbol:
+        self.equations.append((symbol, expr))
+        if not is_trivial(expr):
+            self._known.setdefault(expr, symbol)
+        return symbol
+
+    def output(self, name: str, expr: sympy.Expr) -> sympy.Expr:
+        """Declare an output: named by an equation unless it is a plain number."""
+        expr = as_basic(expr)
+        if expr.is_Number:
+            return expr
+        symbol = self.define(name, expr)
+        self.outputs.append(symbol)
+        return symbol
+
+    def assign_vector(self, base: str, index: int, vector: sympy.Matrix) -> sympy.Matrix:
+        """Components named ``{base}{c}{index}``, c = 1, 2, 3 (``W12`` = ωx of link 2)."""
+        return sympy.Matrix([self.assign(self.name(base, c, index), v)
+                             for c, v in enumerate(vector, start=1)])
+
+    def assign_matrix(self, base: str, index: int | None, matrix: sympy.Matrix) -> sympy.Matrix:
+        """Elements named ``{base}{r}{c}{index}``."""
+        extra = () if index is None else (index,)
+        rows, cols = matrix.shape
+        return sympy.Matrix(rows, cols, [
+            self.assign(self.name(base, r + 1, c + 1, *extra), matrix[r, c])
+            for r in range(rows) for c in range(cols)])
+
+    # -- trigonometry -------------------------------------------------------------------
+    def cos(self, angle: sympy.Expr) -> sympy.Expr:
+        return self.trig(sympy.cos(angle))
+
+    def sin(self, angle: sympy.Expr) -> sympy.Expr:
+        return self.trig(sympy.sin(angle))
+
+    def trig(self, expr: sympy.Expr) -> sympy.Expr:
+        """Replace each ``cos``/``sin`` of a non-constant angle in ``expr`` by its ``C``/``S`` name."""
+        mapping = {}
+        for f in expr.atoms(sympy.cos, sympy.sin):
+            if not f.args[0].free_symbols:
+                continue
+            prefix = "C" if isinstance(f, sympy.cos) else "S"
+            known = self._known.get(f)
+            mapping[f] = known if known is not None else self._define(
+                self.fresh(self._trig.name(prefix, f.args[0])), f)
+        return expr.xreplace(mapping) if mapping else expr
+
+    # -- results ------------------------------------------------------------------------
+    def model(self, name: str, result: sympy.Matrix, *, robot: object = None,
+              title: str = "", inputs_order: Sequence[sympy.Symbol] = ()) -> "Model":
+        from symoro.core.model import Model
+
+        return Model(name=name, title=title or name, robot=robot,
+                     equations=tuple(self.equations), outputs=tuple(self.outputs),
+                     result=sympy.ImmutableMatrix(result))
+
+

@@ -1,0 +1,207 @@
+"""A symbolic model: ordered equations, the outputs, and the natural result matrix.
+
+Every model function of symoro (``sm.idm``, ``sm.fast_dgm``…) returns a :class:`Model`.  It is
+immutable; ``pruned()`` and ``cse()`` return new models.
+
+Examples
+--------
+>>> import sympy
+>>> from symoro.core.equations import EquationSystem
+>>> a, b = sympy.symbols("a b", real=True)
+>>> es = EquationSystem()
+>>> y = es.output("Y", es.assign("X", a*b) + a)
+>>> dead = es.assign("Z", a + b)
+>>> model = es.model("demo", sympy.Matrix([y]))
+>>> [str(s) for s, _ in model.pruned().equations]
+['X', 'Y']
+>>> model.evaluate({"a": 2.0, "b": 3.0})
+{'Y': 8.0}
+>>> model.ops()
+OpCount(add=2, mul=1, func=0)
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field, replace
+from typing import Any, Callable, Mapping
+
+import numpy as np
+import sympy
+
+from symoro.core.ops import OpCount, count_equations
+
+__all__ = ["Model", "natural_key"]
+
+
+def natural_key(symbol: sympy.Symbol | str) -> tuple:
+    """Sort ``th2`` before ``th10``."""
+    name = symbol if isinstance(symbol, str) else symbol.name
+    return tuple(int(part) if part.isdigit() else part
+                 for part in re.split(r"(\d+)", name))
+
+
+@dataclass(frozen=True)
+class Model:
+    """A model in customised form.
+
+    Attributes
+    ----------
+    name:
+        Short name (``"idm"``, ``"fgm"``), used for generated function names.
+    title:
+        What the model is, for listings.
+    equations:
+        ``(symbol, expression)`` pairs in evaluation order.
+    outputs:
+        The symbols the user asked for.
+    result:
+        The natural result as a matrix whose entries are output symbols or constants: 4×4
+        for a transform, n×1 for torques, n×n for an inertia matrix…
+    robot:
+        The robot the model was built for (for listings), or None.
+    """
+
+    name: str
+    title: str
+    equations: tuple[tuple[sympy.Symbol, sympy.Expr], ...]
+    outputs: tuple[sympy.Symbol, ...]
+    result: sympy.ImmutableMatrix
+    robot: Any = field(default=None, compare=False)
+
+    # -- structure ----------------------------------------------------------------------
+    @property
+    def defined(self) -> frozenset[sympy.Symbol]:
+        return frozenset(s for s, _ in self.equations)
+
+    @property
+    def inputs(self) -> tuple[sympy.Symbol, ...]:
+        """Free symbols the model needs, in natural order of their names."""
+        defined = self.defined
+        free: set[sympy.Symbol] = set()
+        for _, rhs in self.equations:
+            free |= rhs.free_symbols
+        free |= self.result.free_symbols
+        return tuple(sorted(free - defined, key=natural_key))
+
+    def __len__(self) -> int:
+        return len(self.equations)
+
+    def ops(self) -> OpCount:
+        """The operation count of all equations (SPEC §4 rule)."""
+        return count_equations(rhs for _, rhs in self.equations)
+
+    # -- transformations ----------------------------------------------------------------
+    def pruned(self) -> "Model":
+        """Dead equations removed: only what the outputs and the result depend on is kept."""
+        live = set(self.outputs) | self.result.free_symbols
+        kept = []
+        for symbol, rhs in reversed(self.equations):
+            if symbol in live:
+                kept.append((symbol, rhs))
+                live |= rhs.free_symbols
+        return replace(self, equations=tuple(reversed(kept)))
+
+    def cse(self) -> "Model":
+        """Common subexpressions of what is left factored out with SymPy's ``cse``.
+
+        Each new variable is placed just before its first use; the new names are ``CSE1``…
+        """
+        taken = {s.name for s, _ in self.equations} | {s.name for s in self.inputs}
+        names = (sympy.Symbol(f"CSE{k}", real=True) for k in range(1, 10**9)
+                 if f"CSE{k}" not in taken)
+        replacements, reduced = sympy.cse([rhs for _, rhs in self.equations], symbols=names,
+                                          order="none")
+        if not replacements:
+            return self
+        fresh = {s for s, _ in replacements}
+        first_use: dict[sympy.Symbol, int] = {}
+        for i, rhs in enumerate(reduced):
+            for s in rhs.free_symbols & fresh:
+                first_use.setdefault(s, i)
+        for s, rhs in reversed(replacements):  # users come after what they use
+            for dep in rhs.free_symbols & fresh:
+                first_use[dep] = min(first_use.get(dep, first_use[s]), first_use[s])
+        by_slot: dict[int, list[tuple[sympy.Symbol, sympy.Expr]]] = {}
+        for s, rhs in replacements:
+            by_slot.setdefault(first_use[s], []).append((s, rhs))
+        equations = []
+        for i, (symbol, _) in enumerate(self.equations):
+            equations.extend(by_slot.get(i, []))
+            equations.append((symbol, reduced[i]))
+        return replace(self, equations=tuple(equations))
+
+    # -- numbers ------------------------------------------------------------------------
+    def compile(self) -> Callable[..., dict[str, Any]]:
+        """A NumPy function ``f(**inputs) -> {output name: value}``; arrays broadcast.
+
+        It is the module printed by :meth:`to_python`, loaded as a module (the code is
+        generated from SymPy trees whose names are validated identifiers).
+        """
+        from symoro.codegen.numeric import load_python
+
+        return load_python(self)
+
+    def evaluate(self, values: Mapping[str | sympy.Symbol, Any]) -> dict[str, Any]:
+        """Evaluate the outputs for numeric inputs; every input must be given."""
+        given = {(k if isinstance(k, str) else k.name): v for k, v in values.items()}
+        missing = [s.name for s in self.inputs if s.name not in given]
+        if missing:
+            raise KeyError(f"{self.name}: missing input value(s): {', '.join(missing)}")
+        function = self.compile()
+        arguments = {s.name: given[s.name] for s in self.inputs}
+        return function(**arguments)
+
+    def numeric(self, values: Mapping[str | sympy.Symbol, Any]) -> np.ndarray:
+        """The result matrix for numeric inputs, shaped like ``result`` (plus broadcast axes)."""
+        outputs = self.evaluate(values)
+        given = {(k if isinstance(k, str) else k.name): v for k, v in values.items()}
+        entries = []
+        for entry in self.result:
+            if entry.is_Symbol and entry.name in outputs:
+                entries.append(np.asarray(outputs[entry.name], dtype=float))
+            elif entry.is_Number:
+                entries.append(np.asarray(float(entry)))
+            else:
+                substituted = entry.xreplace({s: sympy.Float(given[s.name])
+                                              for s in entry.free_symbols
+                                              if np.ndim(given[s.name]) == 0})
+                if substituted.free_symbols:
+                    raise ValueError(f"{self.name}: result entry {entry} is not an output")
+                entries.append(np.asarray(float(substituted)))
+        broadcast = np.broadcast_arrays(*entries)
+        shape = broadcast[0].shape
+        rows, cols = self.result.shape
+        return np.stack(broadcast, axis=0).reshape((rows, cols) + shape)
+
+    # -- printers -----------------------------------------------------------------------
+    def to_text(self, **options: Any) -> str:
+        from symoro.codegen import text
+
+        return text.print_model(self, **options)
+
+    def to_latex(self, **options: Any) -> str:
+        from symoro.codegen import latex
+
+        return latex.print_model(self, **options)
+
+    def to_python(self, **options: Any) -> str:
+        from symoro.codegen import python
+
+        return python.print_model(self, **options)
+
+    def to_c(self, **options: Any) -> str:
+        from symoro.codegen import c
+
+        return c.print_model(self, **options)
+
+    def to_matlab(self, **options: Any) -> str:
+        from symoro.codegen import matlab
+
+        return matlab.print_model(self, **options)
+
+    def __repr__(self) -> str:
+        ops = self.ops()
+        return (f"<Model {self.name}: {len(self.equations)} equations, "
+                f"{len(self.outputs)} outputs, {ops.mul} mul, {ops.add} add, "
+                f"{ops.func} func>")

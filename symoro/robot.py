@@ -1,0 +1,609 @@
+"""The robot description: an immutable, validated table in the modified DH notation.
+
+A robot is a set of frames 1..NF (guide §1.3–1.5).  Frame j is defined relative to its
+antecedent a(j) by ``Rot(z, γj) Trans(z, bj) Rot(x, αj) Trans(x, dj) Rot(z, θj) Trans(z, rj)``
+(guide eq. 1.3).  For simple and tree structures every frame is a link, so NL = NJ = NF.  For
+closed loops (guide §1.5) frames 1..NL are the links of the equivalent tree, frames NL+1..NJ
+are the cut joints and frames NJ+1..NF (σ = 2) are the frames aligned with them on the other
+side of each cut.
+
+Everything here is data: the models are free functions that read a :class:`Robot`.
+
+Examples
+--------
+>>> from symoro.robot import Robot
+>>> robot = Robot.serial(3)
+>>> robot.nl, robot.nj, robot.nf
+(3, 3, 3)
+>>> robot.frame(2).theta
+th2
+>>> robot.chain(3)
+(1, 2, 3)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from enum import IntEnum
+from typing import Mapping, Sequence
+
+import sympy
+
+__all__ = [
+    "Structure",
+    "Frame",
+    "Link",
+    "Joint",
+    "Robot",
+    "RobotError",
+    "GEOMETRIC_FIELDS",
+    "DYNAMIC_FIELDS",
+    "JOINT_FIELDS",
+    "indexed_name",
+]
+
+Expr = sympy.Expr
+
+#: Per-frame fields, in the order of the guide's tables.
+GEOMETRIC_FIELDS = ("ant", "sigma", "mu", "gamma", "b", "alpha", "d", "theta", "r")
+#: Per-link dynamic parameters, in frame j (SPEC §2).
+DYNAMIC_FIELDS = (
+    "XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M",
+    "IA", "FS", "FV", "FX", "FY", "FZ", "CX", "CY", "CZ",
+)
+#: Per-joint fields.
+JOINT_FIELDS = ("eta", "k", "QP", "QDP", "GAM")
+
+
+class RobotError(ValueError):
+    """An invalid robot description; the message names the frame and field."""
+
+
+class Structure(IntEnum):
+    """The ``Type`` of a ``.par`` file."""
+
+    SIMPLE = 0
+    TREE = 1
+    CLOSED_LOOP = 2
+
+
+def _sym(name: str) -> sympy.Symbol:
+    return sympy.Symbol(name, real=True)
+
+
+def _as_expr(value: object, where: str) -> Expr:
+    """Numbers and SymPy objects only: text goes through :mod:`symoro.io.expr` first."""
+    if isinstance(value, sympy.Basic):
+        return value  # type: ignore[return-value]
+    if isinstance(value, bool):
+        return sympy.Integer(int(value))
+    if isinstance(value, int):
+        return sympy.Integer(value)
+    if isinstance(value, float):
+        return sympy.Float(value)
+    raise RobotError(f"{where}: expected a number or a SymPy expression, got {value!r}")
+
+
+def indexed_name(base: str, *indices: int, wide: bool = False) -> str:
+    """Name a quantity the SYMORO way: ``W32`` is component 3 of ω of link 2.
+
+    With ``wide`` (robots of ten frames or more) indices are separated so that names stay
+    unambiguous: ``W3_12``.
+
+    >>> indexed_name("W", 3, 2), indexed_name("W", 3, 12, wide=True)
+    ('W32', 'W3_12')
+    """
+    if not indices:
+        return base
+    if wide:
+        return base + "_".join(str(i) for i in indices)
+    return base + "".join(str(i) for i in indices)
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Frame j of the MDH table (guide §1.3–1.5)."""
+
+    j: int
+    ant: int
+    sigma: int
+    mu: int
+    gamma: Expr
+    b: Expr
+    alpha: Expr
+    d: Expr
+    theta: Expr
+    r: Expr
+
+    @property
+    def is_revolute(self) -> bool:
+        return self.sigma == 0
+
+    @property
+    def is_prismatic(self) -> bool:
+        return self.sigma == 1
+
+    @property
+    def is_fixed(self) -> bool:
+        return self.sigma == 2
+
+    @property
+    def q(self) -> sympy.Symbol | None:
+        """The joint variable: the symbol of θj (revolute) or rj (prismatic), else None."""
+        if self.sigma == 2:
+            return None
+        return _joint_symbol(self.theta if self.sigma == 0 else self.r, self.sigma)
+
+
+def _joint_symbol(value: Expr, sigma: int) -> sympy.Symbol | None:
+    symbols = sorted(value.free_symbols, key=lambda s: s.name)
+    if len(symbols) == 1:
+        return symbols[0]
+    prefixes = ("th", "t", "q") if sigma == 0 else ("r", "q")
+    preferred = [s for s in symbols if s.name.lower().startswith(prefixes)]
+    return preferred[0] if len(preferred) == 1 else None
+
+
+@dataclass(frozen=True)
+class Link:
+    """Dynamic parameters of link j, all expressed in frame j (SPEC §2)."""
+
+    j: int
+    XX: Expr
+    XY: Expr
+    XZ: Expr
+    YY: Expr
+    YZ: Expr
+    ZZ: Expr
+    MX: Expr
+    MY: Expr
+    MZ: Expr
+    M: Expr
+    IA: Expr
+    FS: Expr
+    FV: Expr
+    FX: Expr
+    FY: Expr
+    FZ: Expr
+    CX: Expr
+    CY: Expr
+    CZ: Expr
+
+    @property
+    def inertia(self) -> sympy.Matrix:
+        """The inertia tensor about the origin of frame j, ``jJj``."""
+        return sympy.Matrix([
+            [self.XX, self.XY, self.XZ],
+            [self.XY, self.YY, self.YZ],
+            [self.XZ, self.YZ, self.ZZ],
+        ])
+
+    @property
+    def first_moment(self) -> sympy.Matrix:
+        """``jMSj = (MX, MY, MZ)``: mass times the centre of mass position."""
+        return sympy.Matrix([self.MX, self.MY, self.MZ])
+
+    @property
+    def external_force(self) -> sympy.Matrix:
+        """Force exerted by link j on the environment, ``(FX, FY, FZ)``."""
+        return sympy.Matrix([self.FX, self.FY, self.FZ])
+
+    @property
+    def external_moment(self) -> sympy.Matrix:
+        """Moment about Oj exerted by link j on the environment, ``(CX, CY, CZ)``."""
+        return sympy.Matrix([self.CX, self.CY, self.CZ])
+
+
+@dataclass(frozen=True)
+class Joint:
+    """Joint j: flexibility and the joint velocity, acceleration and torque symbols."""
+
+    j: int
+    eta: int
+    k: Expr
+    QP: Expr
+    QDP: Expr
+    GAM: Expr
+
+
+def _vector(values: Sequence[object], size: int, where: str) -> tuple[Expr, ...]:
+    values = tuple(values)
+    if len(values) != size:
+        raise RobotError(f"{where}: expected {size} values, got {len(values)}")
+    return tuple(_as_expr(v, f"{where}[{i}]") for i, v in enumerate(values))
+
+
+_IDENTITY_Z = tuple(sympy.Integer(v) for v in (1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1))
+
+
+@dataclass(frozen=True)
+class Robot:
+    """An immutable robot description, validated on creation.
+
+    Build one with :meth:`Robot.serial`, :meth:`Robot.from_table`, :func:`symoro.load_par` or
+    :func:`symoro.robots.load`; derive variants with :meth:`replace_frame`,
+    :meth:`replace_link`, :meth:`replace_joint` and :meth:`subs`.
+    """
+
+    name: str
+    nl: int
+    nj: int
+    nf: int
+    structure: Structure
+    frames: tuple[Frame, ...]
+    links: tuple[Link, ...]
+    joints: tuple[Joint, ...]
+    is_floating: bool = False
+    is_mobile: bool = False
+    G: tuple[Expr, Expr, Expr] = (sympy.Integer(0), sympy.Integer(0), _sym("G3"))
+    Z: tuple[Expr, ...] = _IDENTITY_Z
+    W0: tuple[Expr, Expr, Expr] = (sympy.Integer(0),) * 3
+    WP0: tuple[Expr, Expr, Expr] = (sympy.Integer(0),) * 3
+    V0: tuple[Expr, Expr, Expr] = (sympy.Integer(0),) * 3
+    VP0: tuple[Expr, Expr, Expr] = (sympy.Integer(0),) * 3
+    _children: tuple[tuple[int, ...], ...] = field(init=False, repr=False, compare=False)
+
+    # -- validation ---------------------------------------------------------------------
+    def __post_init__(self) -> None:
+        if not self.name or not isinstance(self.name, str):
+            raise RobotError("the robot needs a name")
+        if self.nl < 1:
+            raise RobotError(f"NL: a robot needs at least one link, got {self.nl}")
+        if self.nj < self.nl:
+            raise RobotError(f"NJ: expected NJ >= NL = {self.nl}, got {self.nj}")
+        if self.nf < self.nj:
+            raise RobotError(f"NF: expected NF >= NJ = {self.nj}, got {self.nf}")
+        loops = self.nj - self.nl
+        if loops and self.nf != self.nj + loops:
+            raise RobotError(
+                f"NF: a robot with {loops} loop(s) has NF = NJ + B = {self.nj + loops}, "
+                f"got {self.nf}")
+        if loops and self.structure != Structure.CLOSED_LOOP:
+            raise RobotError(f"Type: NJ > NL means closed loops, so Type must be 2, "
+                             f"got {int(self.structure)}")
+        if len(self.frames) != self.nf:
+            raise RobotError(f"frames: expected {self.nf}, got {len(self.frames)}")
+        first = 0 if self.has_moving_base else 1
+        if len(self.links) != self.nl + 1 - first:
+            raise RobotError(f"links: expected {self.nl + 1 - first}, got {len(self.links)}")
+        if len(self.joints) != self.nj:
+            raise RobotError(f"joints: expected {self.nj}, got {len(self.joints)}")
+        for k, frame in enumerate(self.frames, start=1):
+            self._check_frame(k, frame)
+        for k, link in enumerate(self.links, start=first):
+            if link.j != k:
+                raise RobotError(f"link {k}: numbered {link.j}")
+        for k, joint in enumerate(self.joints, start=1):
+            if joint.j != k:
+                raise RobotError(f"joint {k}: numbered {joint.j}")
+            if joint.eta not in (0, 1):
+                raise RobotError(f"eta, joint {k}: expected 0 or 1, got {joint.eta}")
+        if self.structure == Structure.SIMPLE:
+            for frame in self.frames:
+                if frame.ant != frame.j - 1:
+                    raise RobotError(
+                        f"ant, frame {frame.j}: a simple chain has a({frame.j}) = "
+                        f"{frame.j - 1}, got {frame.ant} (use Type = 1 for a tree)")
+        for name in ("G", "W0", "WP0", "V0", "VP0"):
+            _vector(getattr(self, name), 3, name)
+        _vector(self.Z, 16, "Z")
+        children: list[list[int]] = [[] for _ in range(self.nf + 1)]
+        for frame in self.frames:
+            children[frame.ant].append(frame.j)
+        object.__setattr__(self, "_children", tuple(tuple(c) for c in children))
+
+    def _check_frame(self, k: int, frame: Frame) -> None:
+        if frame.j != k:
+            raise RobotError(f"frame {k}: numbered {frame.j}")
+        if frame.sigma not in (0, 1, 2):
+            raise RobotError(f"sigma, frame {k}: expected 0, 1 or 2, got {frame.sigma}")
+        if frame.mu not in (0, 1):
+            raise RobotError(f"mu, frame {k}: expected 0 or 1, got {frame.mu}")
+        if not 0 <= frame.ant < k:
+            raise RobotError(f"ant, frame {k}: expected 0 <= a({k}) < {k}, got {frame.ant}")
+        if k > self.nl and frame.ant > self.nl:
+            raise RobotError(f"ant, frame {k}: a loop frame must hang on a link "
+                             f"(<= NL = {self.nl}), got {frame.ant}")
+        if k > self.nj and frame.sigma != 2:
+            raise RobotError(f"sigma, frame {k}: the frames closing a loop are fixed "
+                             f"(sigma = 2), got {frame.sigma}")
+        if k <= self.nj and frame.sigma != 2:
+            value = frame.theta if frame.sigma == 0 else frame.r
+            field_name = "theta" if frame.sigma == 0 else "r"
+            q = frame.q
+            if q is None:
+                raise RobotError(
+                    f"{field_name}, frame {k}: the joint variable must be a symbol "
+                    f"(plus a constant offset), got {value}")
+            if sympy.diff(value, q) != 1:
+                raise RobotError(
+                    f"{field_name}, frame {k}: expected {q} plus a constant, got {value}")
+
+    # -- construction -------------------------------------------------------------------
+    @classmethod
+    def from_table(
+        cls,
+        name: str,
+        *,
+        ant: Sequence[int] | None = None,
+        sigma: Sequence[int],
+        mu: Sequence[int] | None = None,
+        gamma: Sequence[object] | None = None,
+        b: Sequence[object] | None = None,
+        alpha: Sequence[object] | None = None,
+        d: Sequence[object] | None = None,
+        theta: Sequence[object] | None = None,
+        r: Sequence[object] | None = None,
+        nl: int | None = None,
+        nj: int | None = None,
+        structure: Structure | int | None = None,
+        dynamics: Mapping[str, Sequence[object]] | None = None,
+        joints: Mapping[str, Sequence[object]] | None = None,
+        is_floating: bool = False,
+        is_mobile: bool = False,
+        **base: Sequence[object],
+    ) -> "Robot":
+        """Build a robot from the columns of its geometric table.
+
+        Missing columns take the defaults of a new robot in SYMORO: ``a(j) = j-1``, μ = 1,
+        γ = b = α = d = 0, θj = thj for revolute joints (else 0), rj = rj for prismatic
+        joints (else 0), every dynamic parameter its default symbol (``XX1``, ``MX2``…).
+        ``base`` takes ``G``, ``Z``, ``W0``, ``WP0``, ``V0``, ``VP0``.
+
+        >>> Robot.from_table("rp", sigma=[0, 1]).frame(2).r
+        r2
+        """
+        nf = len(sigma)
+        ant = list(ant) if ant is not None else list(range(nf))
+        mu = list(mu) if mu is not None else [1] * nf
+        zeros = [0] * nf
+        wide = nf >= 10
+        if theta is None:
+            theta = [_sym(indexed_name("th", j, wide=wide)) if s == 0 else 0
+                     for j, s in enumerate(sigma, start=1)]
+        if r is None:
+            r = [_sym(indexed_name("r", j, wide=wide)) if s == 1 else 0
+                 for j, s in enumerate(sigma, start=1)]
+        columns = {"gamma": gamma or zeros, "b": b or zeros, "alpha": alpha or zeros,
+                   "d": d or zeros, "theta": theta, "r": r}
+        for key, values in {"ant": ant, "mu": mu, **columns}.items():
+            if len(values) != nf:
+                raise RobotError(f"{key}: expected {nf} values (one per frame), "
+                                 f"got {len(values)}")
+        if nj is None:
+            nj = nf if nl is None else nf - (nf - nl) // 2
+        if nl is None:
+            nl = 2 * nj - nf
+        if structure is None:
+            if nj > nl:
+                structure = Structure.CLOSED_LOOP
+            elif all(a == j for j, a in enumerate(ant)):
+                structure = Structure.SIMPLE
+            else:
+                structure = Structure.TREE
+        frames = tuple(
+            Frame(j=j, ant=int(ant[j - 1]), sigma=int(sigma[j - 1]), mu=int(mu[j - 1]),
+                  **{key: _as_expr(columns[key][j - 1], f"{key}, frame {j}")
+                     for key in columns})
+            for j in range(1, nf + 1))
+        moving_base = is_floating or is_mobile
+        first = 0 if moving_base else 1
+        links = tuple(default_link(j, wide=wide, overrides=dynamics, index=j - first)
+                      for j in range(first, nl + 1))
+        joint_rows = tuple(default_joint(j, wide=wide, overrides=joints)
+                           for j in range(1, nj + 1))
+        extra = {key: tuple(_vector(value, 16 if key == "Z" else 3, key))
+                 for key, value in base.items()}
+        unknown = set(extra) - {"G", "Z", "W0", "WP0", "V0", "VP0"}
+        if unknown:
+            raise RobotError(f"unknown base field(s): {', '.join(sorted(unknown))}")
+        return cls(name=name, nl=nl, nj=nj, nf=nf, structure=Structure(structure),
+                   frames=frames, links=links, joints=joint_rows,
+                   is_floating=is_floating, is_mobile=is_mobile, **extra)
+
+    @classmethod
+    def serial(cls, n: int, name: str | None = None, sigma: Sequence[int] | None = None,
+               **columns: Sequence[object]) -> "Robot":
+        """A serial chain of ``n`` joints with default symbols (revolute unless ``sigma``)."""
+        sigma = list(sigma) if sigma is not None else [0] * n
+        return cls.from_table(name or f"serial{n}", sigma=sigma, **columns)
+
+    # -- derived robots -----------------------------------------------------------------
+    def replace(self, **changes: object) -> "Robot":
+        """A copy with some top-level fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def replace_frame(self, j: int, **changes: object) -> "Robot":
+        frames = list(self.frames)
+        frames[j - 1] = dataclasses.replace(frames[j - 1], **_exprs(changes, f"frame {j}"))
+        return self.replace(frames=tuple(frames))
+
+    def replace_link(self, j: int, **changes: object) -> "Robot":
+        links = list(self.links)
+        i = j - self.links[0].j
+        links[i] = dataclasses.replace(links[i], **_exprs(changes, f"link {j}"))
+        return self.replace(links=tuple(links))
+
+    def replace_joint(self, j: int, **changes: object) -> "Robot":
+        joints = list(self.joints)
+        joints[j - 1] = dataclasses.replace(joints[j - 1], **_exprs(changes, f"joint {j}"))
+        return self.replace(joints=tuple(joints))
+
+    def subs(self, values: Mapping[sympy.Symbol | str, object]) -> "Robot":
+        """Substitute parameter values (e.g. a numeric set) everywhere but the joint variables.
+
+        >>> Robot.serial(2).subs({"XX1": 0}).link(1).XX
+        0
+        """
+        mapping = {(_sym(k) if isinstance(k, str) else k): _as_expr(v, str(k))
+                   for k, v in values.items()}
+        protected = {q for q in self.joint_variables}
+        clash = protected & set(mapping)
+        if clash:
+            raise RobotError(f"cannot substitute joint variable(s) "
+                             f"{', '.join(sorted(s.name for s in clash))}")
+
+        def sub(value: object) -> object:
+            if isinstance(value, sympy.Basic):
+                return value.xreplace(mapping)
+            return value
+
+        def sub_row(row: object) -> object:
+            return dataclasses.replace(row, **{f.name: sub(getattr(row, f.name))
+                                              for f in dataclasses.fields(row)})
+
+        return self.replace(
+            frames=tuple(sub_row(f) for f in self.frames),
+            links=tuple(sub_row(l) for l in self.links),
+            joints=tuple(sub_row(jt) for jt in self.joints),
+            **{key: tuple(sub(v) for v in getattr(self, key))
+               for key in ("G", "Z", "W0", "WP0", "V0", "VP0")})
+
+    # -- lookups ------------------------------------------------------------------------
+    def frame(self, j: int) -> Frame:
+        """Frame j, 1 <= j <= NF."""
+        if not 1 <= j <= self.nf:
+            raise IndexError(f"frame {j} does not exist (1..{self.nf})")
+        return self.frames[j - 1]
+
+    def link(self, j: int) -> Link:
+        """The dynamic parameters of link j (link 0 only for a floating or mobile base)."""
+        first = self.links[0].j
+        if not first <= j <= self.nl:
+            raise IndexError(f"link {j} does not exist ({first}..{self.nl})")
+        return self.links[j - first]
+
+    def joint(self, j: int) -> Joint:
+        if not 1 <= j <= self.nj:
+            raise IndexError(f"joint {j} does not exist (1..{self.nj})")
+        return self.joints[j - 1]
+
+    @property
+    def wide(self) -> bool:
+        """True when indices need a separator in names (ten frames or more)."""
+        return self.nf >= 10
+
+    @property
+    def has_moving_base(self) -> bool:
+        return self.is_floating or self.is_mobile
+
+    @property
+    def n_loops(self) -> int:
+        """B = NJ - NL (guide eq. 1.5)."""
+        return self.nj - self.nl
+
+    @property
+    def gravity(self) -> sympy.Matrix:
+        return sympy.Matrix(self.G)
+
+    @property
+    def base_transform(self) -> sympy.Matrix:
+        """Z, the placement of frame 0 in the world frame (4×4)."""
+        return sympy.Matrix(4, 4, list(self.Z))
+
+    # -- structure queries --------------------------------------------------------------
+    def children(self, j: int) -> tuple[int, ...]:
+        """Frames whose antecedent is j."""
+        return self._children[j]
+
+    def chain(self, j: int, root: int = 0) -> tuple[int, ...]:
+        """The frames from ``root`` (excluded) down to ``j`` (included), base side first."""
+        path: list[int] = []
+        while j != root:
+            if j == 0:
+                raise ValueError(f"frame {root} is not an ancestor of the frame asked for")
+            path.append(j)
+            j = self.frames[j - 1].ant
+        return tuple(reversed(path))
+
+    def common_ancestor(self, i: int, j: int) -> int:
+        ancestors_i = set(self.chain(i)) | {0}
+        while j not in ancestors_i:
+            j = self.frames[j - 1].ant
+        return j
+
+    def path(self, i: int, j: int) -> tuple[tuple[int, ...], tuple[int, ...]]:
+        """The tree path from frame i to frame j: ``(up, down)``.
+
+        ``up`` lists the frames left while climbing from i to the common ancestor, ``down``
+        the frames entered while descending to j (guide §1.6, eq. 1.9), so that
+        ``iTj = Π_{k in up} (a(k)Tk)^-1 · Π_{k in down} a(k)Tk``.
+        """
+        root = self.common_ancestor(i, j)
+        return tuple(reversed(self.chain(i, root))), self.chain(j, root)
+
+    @property
+    def terminal_frames(self) -> tuple[int, ...]:
+        """Frames of the equivalent tree with no child: the end effectors."""
+        return tuple(f.j for f in self.frames[: self.nl] if not any(
+            c <= self.nl for c in self.children(f.j)))
+
+    @property
+    def loops(self) -> tuple[tuple[int, int], ...]:
+        """Each loop as ``(k, k + B)``: cut joint frame k and its closing frame (guide §1.5)."""
+        b = self.n_loops
+        return tuple((k, k + b) for k in range(self.nl + 1, self.nj + 1))
+
+    @property
+    def joint_variables(self) -> tuple[sympy.Symbol | None, ...]:
+        """q1..qNJ (None for σ = 2 frames)."""
+        return tuple(f.q for f in self.frames[: self.nj])
+
+    @property
+    def active_joints(self) -> tuple[int, ...]:
+        return tuple(f.j for f in self.frames[: self.nj] if f.mu == 1 and f.sigma != 2)
+
+    @property
+    def passive_joints(self) -> tuple[int, ...]:
+        return tuple(f.j for f in self.frames[: self.nj] if f.mu == 0 and f.sigma != 2)
+
+    @property
+    def moving_joints(self) -> tuple[int, ...]:
+        """Joints of the equivalent tree that are not fixed (σ ≠ 2), 1..NL."""
+        return tuple(f.j for f in self.frames[: self.nl] if f.sigma != 2)
+
+    def __repr__(self) -> str:
+        kind = {Structure.SIMPLE: "simple", Structure.TREE: "tree",
+                Structure.CLOSED_LOOP: "closed loop"}[self.structure]
+        extras = "".join([", floating" if self.is_floating else "",
+                          ", mobile" if self.is_mobile else ""])
+        return (f"<Robot {self.name!r}: {kind}{extras}, NL={self.nl}, NJ={self.nj}, "
+                f"NF={self.nf}>")
+
+
+def _exprs(changes: Mapping[str, object], where: str) -> dict[str, object]:
+    ints = {"ant", "sigma", "mu", "eta", "j"}
+    return {k: (int(v) if k in ints else _as_expr(v, f"{k}, {where}"))  # type: ignore[arg-type]
+            for k, v in changes.items()}
+
+
+def default_link(j: int, *, wide: bool = False,
+                 overrides: Mapping[str, Sequence[object]] | None = None,
+                 index: int | None = None) -> Link:
+    """Link j with every dynamic parameter its default symbol (``XX1``…), or ``overrides``."""
+    values: dict[str, Expr] = {}
+    for key in DYNAMIC_FIELDS:
+        if overrides is not None and key in overrides:
+            column = overrides[key]
+            values[key] = _as_expr(column[index if index is not None else j - 1],
+                                   f"{key}, link {j}")
+        else:
+            values[key] = _sym(indexed_name(key, j, wide=wide))
+    return Link(j=j, **values)
+
+
+def default_joint(j: int, *, wide: bool = False,
+                  overrides: Mapping[str, Sequence[object]] | None = None) -> Joint:
+    """Joint j with default symbols ``QPj``, ``QDPj``, ``GAMj``, rigid (η = 0, k = 0)."""
+    defaults: dict[str, object] = {
+        "eta": 0, "k": sympy.Integer(0),
+        "QP": _sym(indexed_name("QP", j, wide=wide)),
+        "QDP": _sym(indexed_name("QDP", j, wide=wide)),
+        "GAM": _sym(indexed_name("GAM", j, wide=wide)),
+    }
+    for key in JOINT_FIELDS:
+        if overrides is not None and key in overrides:
+            value = overrides[key][j - 1]
+            defaults[key] = int(value) if key == "eta" else _as_expr(value, f"{key}, joint {j}")
+    return Joint(j=j, **defaults)  # type: ignore[arg-type]
