@@ -1,0 +1,1 @@
+"""The equation-system core: builder, model, operation counting, trigonometric names."""

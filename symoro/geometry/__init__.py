@@ -1,0 +1,1 @@
+"""Geometric models: transformation matrices, direct and inverse geometric models, loops."""
