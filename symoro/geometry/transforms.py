@@ -14,10 +14,11 @@ Examples
 --------
 >>> import symoro as sm
 >>> robot = sm.robots.load("planar2r")
->>> sm.transform(robot, 0, 2).result[0, 0]
+>>> model = sm.transform(robot, 0, 2)
+>>> model.result[0, 0]
 T0_2_11
->>> sm.transform(robot, 0, 2).equations[-12:][0]
-(T0_2_11, C12)
+>>> dict(model.equations)[model.result[0, 0]]      # parallel axes: the angle-sum rule
+C12
 """
 
 from __future__ import annotations
