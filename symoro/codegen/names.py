@@ -19,6 +19,7 @@ double (``repr`` of the binary value), so generated code loses nothing.
 from __future__ import annotations
 
 import keyword
+import re
 from typing import Iterable
 
 import sympy
@@ -40,9 +41,17 @@ _MATLAB_WORDS = {"end", "function", "elseif", "endfunction", "global", "persiste
 
 
 def safe_name(name: str) -> str:
-    """``name`` if it is usable everywhere, else ``name_``."""
-    if (not name.isidentifier() or keyword.iskeyword(name) or name in _C_WORDS
-            or name in _MATLAB_WORDS or name.startswith("_")):
+    """``name`` if it is usable everywhere, else ``name_`` (other characters become ``_``).
+
+    >>> safe_name("end"), safe_name("_x"), safe_name("my-model"), safe_name("2r")
+    ('end_', 'x_', 'my_model', 'x2r')
+    """
+    if not (name.isascii() and name.isidentifier()):
+        name = re.sub(r"\W", "_", name.encode("ascii", "replace").decode().replace("?", "_"))
+        if not name[:1].isalpha() and name.strip("_"):
+            name = "x" + name
+    if (keyword.iskeyword(name) or name in _C_WORDS or name in _MATLAB_WORDS
+            or name.startswith("_")):
         return safe_name(name.strip("_") + "_") if name.strip("_") else "x_"
     return name
 

@@ -48,6 +48,10 @@ def _is_unit(e: sympy.Basic) -> bool:
     return e == 1 or e == -1
 
 
+def _is_reciprocal(e: sympy.Basic) -> bool:
+    return bool(e.is_Pow and e.args[1].is_Number and e.args[1] < 0)
+
+
 def count_ops(expr: sympy.Basic) -> OpCount:
     """Count the operations needed to evaluate ``expr`` once, as written."""
     add = mul = func = 0
@@ -64,6 +68,8 @@ def count_ops(expr: sympy.Basic) -> OpCount:
         elif e.is_Mul:
             factors = [a for a in e.args if not _is_unit(a)]
             mul += max(len(factors) - 1, 0)
+            if factors and all(_is_reciprocal(a) for a in factors):
+                mul += 1  # -1/x, 1/(x*y): the division by the product is one more
             stack.extend((a, True) for a in factors)
         elif e.is_Pow:
             base, exp = e.args
@@ -74,7 +80,10 @@ def count_ops(expr: sympy.Basic) -> OpCount:
                 mul += k - 1 + (1 if exp < 0 and not in_product else 0)
             else:
                 func += 1  # sqrt and other real powers are function calls
-                stack.append((exp, False))
+                if exp.is_Number:  # the 1/2 of sqrt is no division; 1/sqrt(x) has one
+                    mul += 1 if exp < 0 and not in_product else 0
+                else:
+                    stack.append((exp, False))
             stack.append((base, False))
         elif isinstance(e, sympy.Function) or e.is_Function:
             func += 1

@@ -1,0 +1,13 @@
+"""Printers of models: text listing, LaTeX, Python/NumPy, C and Matlab/Octave.
+
+Each printer module has ``print_model(model, **options) -> str`` and is reached through the
+model's methods: :meth:`~symoro.core.model.Model.to_text` (:mod:`.text`),
+``to_latex`` (:mod:`.latex`), ``to_python`` (:mod:`.python`), ``to_c`` (:mod:`.c`) and
+``to_matlab`` (:mod:`.matlab`).  All are built on SymPy's printers and
+:mod:`sympy.codegen.ast`; :mod:`.names` keeps every identifier legal in every target and
+:mod:`.numeric` loads the Python module as a callable (``Model.compile()``).
+
+The modules are imported on first use, so ``import symoro`` stays light.
+"""
+
+__all__ = ["text", "latex", "python", "c", "matlab", "names", "numeric"]
