@@ -1,0 +1,266 @@
+"""Dynamic models: operation counts against the anchors, generation time, evaluation speed.
+
+Run: ``.venv/bin/python benchmarks/bench_dynamics.py [--quick]``.  Prints three tables (not a
+test; ``--quick`` keeps the sizes small for the smoke test):
+
+1. RX-90 — every dynamic parameter symbolic, FS, FV, IA present, the wrench FX..CZ on link 6
+   only — IDM, inertia matrix, CCG and DDM: equations, multiplications, additions, function
+   calls (SPEC §4 rule, dead equations removed) and generation time, with the anchors
+   measured by the same rule: OpenSYMORO's RX-90 IDM 349 mul / 306 add, SymPyBotics' PUMA
+   IDM about 374 / 343.
+2. n-link chains, n = 6, 12, 24, 48, 96: IDM and DDM generation time and operations per n.
+3. Evaluation of the RX-90 IDM: the generated C compiled with ``-O2`` and called in a C loop
+   (a driver written at run time to a temporary folder) against Pinocchio's ``rnea`` called
+   in a Python loop; the compiled NumPy model over 10,000 states at once, per state.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import string
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import sympy
+
+import symoro as sm
+
+ANCHORS = {"OpenSYMORO RX-90 IDM": (349, 306), "SymPyBotics PUMA IDM": (374, 343)}
+TARGET = (330, 290)
+
+
+def rx90_tip_wrench() -> sm.Robot:
+    """The sample RX-90 with the external wrench on link 6 only."""
+    robot = sm.robots.load("rx90")
+    for j in range(1, 6):
+        robot = robot.replace_link(j, FX=0, FY=0, FZ=0, CX=0, CY=0, CZ=0)
+    return robot
+
+
+def chain(n: int) -> sm.Robot:
+    """An n-link chain, twists 0, π/2, −π/2 in turn, symbolic lengths (as bench_geometry)."""
+    alphas = [0 if j % 3 == 0 else (sympy.pi / 2 if j % 3 == 1 else -sympy.pi / 2)
+              for j in range(n)]
+    wide = n >= 10
+    d = [sympy.Symbol(f"D{'_' if wide else ''}{j + 1}", real=True) if j % 2 else 0
+         for j in range(n)]
+    r = [sympy.Symbol(f"RL{'_' if wide else ''}{j + 1}", real=True) if j % 2 == 0 and j else 0
+         for j in range(n)]
+    return sm.Robot.serial(n, name=f"chain{n}", alpha=alphas, d=d, r=r)
+
+
+def timed(builder, robot, repeat: int = 1) -> tuple[float, sm.Model]:
+    best, model = float("inf"), None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        model = builder(robot).pruned()
+        best = min(best, time.perf_counter() - start)
+    return best, model
+
+
+def state_ops(model: sm.Model, robot: sm.Robot) -> sm.OpCount:
+    """The cost of the equations that depend on the state (q, q̇, q̈, Γ).
+
+    The others use parameters only (``PISj = ZZj − YYj``, summed masses ``MTj``…): the guide
+    computes them off-line (§3.5.1.2); they are counted in the total all the same.
+    """
+    state = {q for q in robot.joint_variables if q is not None}
+    for joint in robot.joints:
+        state |= {x for x in (joint.QP, joint.QDP, joint.GAM) if isinstance(x, sympy.Symbol)}
+    total = sm.OpCount()
+    for symbol, rhs in model.equations:
+        if rhs.free_symbols & state:
+            state.add(symbol)
+            total = total + sm.count_ops(rhs)
+    return total
+
+
+def table_counts(repeat: int) -> dict:
+    robot = rx90_tip_wrench()
+    print("RX-90, all dynamic parameters symbolic, FS FV IA, wrench on link 6 (pruned)")
+    print(f"{'model':<22} {'equations':>9} {'mul':>6} {'add':>6} {'func':>5} {'time [s]':>9}"
+          f"   {'per state*':>18}")
+    rows = {}
+    for label, builder in (("IDM (Newton-Euler)", sm.idm), ("inertia matrix", sm.inertia_matrix),
+                           ("CCG (H)", sm.ccg), ("DDM (recursive)", sm.ddm)):
+        seconds, model = timed(builder, robot, repeat)
+        ops = model.ops()
+        online = state_ops(model, robot)
+        rows[label] = (ops, seconds, model, online)
+        print(f"{label:<22} {len(model.equations):>9} {ops.mul:>6} {ops.add:>6} "
+              f"{ops.func:>5} {seconds:>9.3f}   {online.mul:>6} mul {online.add:>6} add")
+    for label, (mul, add) in ANCHORS.items():
+        print(f"{label:<22} {'':>9} {mul:>6} {add:>6}")
+    print("* without the equations of parameters only (PISj = ZZj - YYj, summed masses MTj…),"
+          " which the guide computes off-line (§3.5.1.2)")
+    ops, online = rows["IDM (Newton-Euler)"][0], rows["IDM (Newton-Euler)"][3]
+    print(f"target for the IDM: at most {TARGET[0]} mul and {TARGET[1]} add -> "
+          f"mul {'met' if ops.mul <= TARGET[0] else 'NOT met'}, "
+          f"add {'met' if ops.add <= TARGET[1] else 'NOT met'} (whole model, SPEC §4); "
+          f"per state {online.mul} mul, {online.add} add")
+    return rows
+
+
+def table_chains(sizes) -> list[dict]:
+    print()
+    print("n-link chains: generation time and operations")
+    print(f"{'n':>4} {'IDM [s]':>8} {'IDM mul':>8} {'IDM add':>8} {'mul/n':>6} "
+          f"{'DDM [s]':>8} {'DDM mul':>8} {'DDM add':>8} {'mul/n':>6}")
+    rows = []
+    for n in sizes:
+        robot = chain(n)
+        t_idm, idm = timed(sm.idm, robot)
+        t_ddm, ddm = timed(sm.ddm, robot)
+        a, b = idm.ops(), ddm.ops()
+        rows.append({"n": n, "idm": (t_idm, a), "ddm": (t_ddm, b)})
+        print(f"{n:>4} {t_idm:>8.3f} {a.mul:>8} {a.add:>8} {a.mul / n:>6.1f} "
+              f"{t_ddm:>8.3f} {b.mul:>8} {b.add:>8} {b.mul / n:>6.1f}")
+    if len(rows) >= 2:
+        first, last = rows[0], rows[-1]
+        k = last["n"] / first["n"]
+        print(f"from n = {first['n']} to {last['n']} (x{k:.0f}): IDM time "
+              f"x{last['idm'][0] / first['idm'][0]:.1f}, ops x"
+              f"{(last['idm'][1].mul + last['idm'][1].add) / (first['idm'][1].mul + first['idm'][1].add):.1f}; "
+              f"DDM time x{last['ddm'][0] / first['ddm'][0]:.1f}, ops x"
+              f"{(last['ddm'][1].mul + last['ddm'][1].add) / (first['ddm'][1].mul + first['ddm'][1].add):.1f}")
+    return rows
+
+
+_DRIVER = string.Template(r"""
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <time.h>
+void rx90_idm(const double in[$nin], double out[$nout]);
+static const double base[$nin] = {$values};
+static const int vary[$nvary] = {$vary};
+int main(void)
+{
+    double in[$nin], out[$nout], sink = 0.0;
+    struct timespec t0, t1;
+    for (int k = 0; k < $nin; ++k) in[k] = base[k];
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    for (long i = 0; i < ${calls}L; ++i) {
+        /* the joint state changes from call to call: nothing can be hoisted */
+        for (int k = 0; k < $nvary; ++k) in[vary[k]] = base[vary[k]] + 1e-9 * (double)(i & 1023);
+        rx90_idm(in, out);
+        sink += out[0];
+    }
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    double ns = (double)(t1.tv_sec - t0.tv_sec) * 1e9 + (double)(t1.tv_nsec - t0.tv_nsec);
+    printf("%.3f %.17g\n", ns / (double)${calls}L, sink);
+    return 0;
+}
+""")
+
+
+def _state_values(model: sm.Model, rng: np.random.Generator, count: int) -> dict:
+    values = dict(sm.robots.values("rx90"))
+    states = {}
+    for j in range(1, 7):
+        for key in (f"th{j}", f"QP{j}", f"QDP{j}"):
+            states[key] = rng.uniform(-2, 2, count)
+    return values, states
+
+
+def c_loop(model: sm.Model, calls: int) -> float | None:
+    """ns per call of the generated C in a C loop, or None without gcc."""
+    if shutil.which("gcc") is None:
+        return None
+    rng = np.random.default_rng(0)
+    parameters, states = _state_values(model, rng, 1)
+    values = {**parameters, **{k: float(v[0]) for k, v in states.items()}}
+    inputs = [s.name for s in model.inputs]
+    vary = [k for k, name in enumerate(inputs) if name in states]
+    driver = _DRIVER.substitute(nin=len(inputs), nout=len(model.outputs), nvary=len(vary),
+                                calls=calls, vary=", ".join(map(str, vary)),
+                                values=", ".join(repr(float(values[n])) for n in inputs))
+    with tempfile.TemporaryDirectory(prefix="symoro-bench-") as folder:
+        folder = Path(folder)
+        (folder / "idm.c").write_text(model.to_c(name="rx90_idm"))
+        (folder / "driver.c").write_text(driver)
+        subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror",
+                        str(folder / "idm.c"), str(folder / "driver.c"), "-o",
+                        str(folder / "bench"), "-lm"], check=True, capture_output=True)
+        best = float("inf")
+        for _ in range(3):  # the best of three runs: the machine is shared
+            done = subprocess.run([str(folder / "bench")], check=True, capture_output=True,
+                                  text=True)
+            best = min(best, float(done.stdout.split()[0]))
+    return best
+
+
+def pinocchio_loop(calls: int) -> float | None:
+    """ns per call of ``pin.rnea`` on the numeric RX-90, in a Python loop."""
+    try:
+        import pinocchio as pin
+    except ImportError:
+        return None
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+    from compare_pinocchio import pinocchio_twin
+
+    numeric = sm.robots.load("rx90").subs(sm.robots.values("rx90"))
+    model = pinocchio_twin(numeric)
+    data = model.createData()
+    rng = np.random.default_rng(0)
+    q, v, a = (rng.uniform(-2, 2, 6) for _ in range(3))
+    best = float("inf")
+    for _ in range(3):
+        start = time.perf_counter()
+        for _ in range(calls):
+            pin.rnea(model, data, q, v, a)
+        best = min(best, time.perf_counter() - start)
+    return best / calls * 1e9
+
+
+def numpy_batch(model: sm.Model, count: int) -> float:
+    """ns per state of the compiled NumPy model evaluated over ``count`` states at once."""
+    function = model.compile()
+    parameters, states = _state_values(model, np.random.default_rng(1), count)
+    arguments = {s.name: states.get(s.name, parameters.get(s.name)) for s in model.inputs}
+    function(**arguments)  # warm up
+    best = float("inf")
+    for _ in range(3):
+        start = time.perf_counter()
+        function(**arguments)
+        best = min(best, time.perf_counter() - start)
+    return best / count * 1e9
+
+
+def table_speed(model: sm.Model, calls: int, states: int) -> dict:
+    print()
+    print("Evaluation of the RX-90 IDM")
+    c_ns = c_loop(model, calls)
+    pin_ns = pinocchio_loop(max(calls // 20, 1000))
+    np_ns = numpy_batch(model, states)
+    print("(best of three runs each)")
+    print(f"{'generated C, -O2, C loop':<44} {c_ns if c_ns is not None else float('nan'):>10.1f} "
+          f"ns/call")
+    print(f"{'pin.rnea, Python loop':<44} "
+          f"{pin_ns if pin_ns is not None else float('nan'):>10.1f} ns/call")
+    print(f"{f'compiled NumPy model, {states} states at once':<44} {np_ns:>10.1f} ns/state")
+    if c_ns and pin_ns:
+        print(f"ratio pin.rnea / generated C: {pin_ns / c_ns:.1f}; "
+              f"pin.rnea / NumPy batch: {pin_ns / np_ns:.1f}")
+    return {"c": c_ns, "pinocchio": pin_ns, "numpy": np_ns}
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="small sizes, few calls")
+    args = parser.parse_args(argv)
+    counts = table_counts(repeat=1 if args.quick else 3)
+    sizes = (6, 12) if args.quick else (6, 12, 24, 48, 96)
+    chains = table_chains(sizes)
+    idm = counts["IDM (Newton-Euler)"][2]
+    speed = table_speed(idm, calls=20_000 if args.quick else 2_000_000,
+                        states=1_000 if args.quick else 10_000)
+    return {"counts": counts, "chains": chains, "speed": speed}
+
+
+if __name__ == "__main__":
+    main()
