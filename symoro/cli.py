@@ -98,10 +98,11 @@ MODELS: dict[str, ModelEntry] = {
     "dgm": ModelEntry("dgm", "direct geometric model 0Tj of the terminal frames "
                       "(--frames J ...)", _frame_list),
     "igm": ModelEntry("igm", "inverse geometric model"),
-    "cgel": ModelEntry("geometric_constraints", "geometric constraint equations of loops"),
+    "cgel": ModelEntry("loop_constraints", "geometric constraint equations of loops"),
     "jac": ModelEntry("jacobian", "Jacobian iJn,j (--frames N [I [J]]: terminal, "
                       "projection, intermediate frames)", _optional_frames),
-    "det": ModelEntry("jacobian_determinant", "determinant of the Jacobian"),
+    "det": ModelEntry("jacobian_determinant", "determinant of the Jacobian, factored "
+                      "(--frames N [I [J]])", _optional_frames),
     "vel": ModelEntry("velocities", "link velocities"),
     "acc": ModelEntry("accelerations", "link accelerations"),
     "jpqp": ModelEntry("jdot_qdot", "the term J'q' of the accelerations (--frames N [I])",

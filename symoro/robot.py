@@ -563,6 +563,11 @@ class Robot:
         """Joints of the equivalent tree that are not fixed (σ ≠ 2), 1..NL."""
         return tuple(f.j for f in self.frames[: self.nl] if f.sigma != 2)
 
+    def _repr_html_(self) -> str:
+        from symoro.notebook.display import robot_html  # notebooks only: imported lazily
+
+        return robot_html(self)
+
     def __repr__(self) -> str:
         kind = {Structure.SIMPLE: "simple", Structure.TREE: "tree",
                 Structure.CLOSED_LOOP: "closed loop"}[self.structure]

@@ -141,17 +141,21 @@ def frame_placement(robot: Robot, j: int) -> np.ndarray:
     return mdh_matrix(*vals)
 
 
-def pinocchio_model(robot: Robot, dynamics: bool = True):
+def pinocchio_model(robot: Robot, dynamics: bool = True, free_flyer: bool = False):
     """Pinocchio model (and joint ids by frame) equivalent to the MDH tree of ``robot``.
 
     Returns ``(model, joint_of_frame, placement_of_frame)``: the Pinocchio joint carrying each
     frame and the frame's placement in that joint's frame (identity for moving frames).
+    With ``free_flyer`` the base (frame 0) is carried by a free-flyer joint (id 1): its
+    configuration comes first in q (7 numbers) and its local (v, ω) first in the velocity.
     """
     import pinocchio as pin
 
     model = pin.Model()
     model.gravity = pin.Motion(np.array([_f(g) for g in robot.G]), np.zeros(3))
     joint_of = {0: 0}
+    if free_flyer:
+        joint_of[0] = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "base")
     offset = {0: np.eye(4)}
     for j in range(1, robot.nl + 1):
         f = robot.frame(j)

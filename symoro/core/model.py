@@ -200,6 +200,16 @@ class Model:
 
         return matlab.print_model(self, **options)
 
+    def _repr_latex_(self) -> str:
+        from symoro.notebook.display import model_latex  # notebooks only: imported lazily
+
+        return model_latex(self)
+
+    def _repr_html_(self) -> str:
+        from symoro.notebook.display import model_html
+
+        return model_html(self)
+
     def __repr__(self) -> str:
         ops = self.ops()
         return (f"<Model {self.name}: {len(self.equations)} equations, "

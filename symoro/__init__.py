@@ -1,0 +1,43 @@
+"""symoro — symbolic modelling of robots in the modified DH notation, on SymPy.
+
+Describe a robot (``load_par``, ``robots.load``, :class:`Robot`), then call a model function:
+each takes a robot and returns a :class:`Model` of customised equations that prints as text,
+LaTeX, Python, C or Matlab and evaluates numerically.
+
+>>> import symoro as sm
+>>> robot = sm.robots.load("rx90")
+>>> model = sm.fast_dgm(robot)
+>>> model.result.shape
+(4, 4)
+"""
+
+from symoro import robots
+from symoro.core.model import Model
+from symoro.core.ops import OpCount, count_ops
+from symoro.dynamics import (ccg, closed_loop_ccg, closed_loop_ddm, closed_loop_idm,
+                             closed_loop_inertia_matrix, ddm, idm, inertia_matrix)
+from symoro.geometry.transforms import dgm, fast_dgm, transform
+from symoro.io.par import ParError, load_par, save_par
+from symoro.geometry.igm import IGMError, IGMModel, igm
+from symoro.geometry.loops import loop_constraints, loop_solution, solve_loops
+from symoro.kinematics import (accelerations, inverse_jacobian, jacobian,
+                               jacobian_determinant, jacobian_inverse, jdot_qdot,
+                               kinematic_constraints, singularities, velocities)
+from symoro.io.expr import ExpressionError, parse_expression
+from symoro import notebook  # light: its widgets are imported on first use
+from symoro.robot import Frame, Joint, Link, Robot, RobotError, Structure
+
+__all__ = [
+    "Robot", "Frame", "Link", "Joint", "Structure", "RobotError",
+    "load_par", "save_par", "ParError", "parse_expression", "ExpressionError", "robots",
+    "notebook",
+    "Model", "OpCount", "count_ops",
+    "transform", "dgm", "fast_dgm",
+    "jacobian", "jacobian_determinant", "singularities", "inverse_jacobian", "jacobian_inverse",
+    "velocities", "accelerations", "jdot_qdot", "kinematic_constraints",
+    "loop_constraints", "loop_solution", "solve_loops", "igm", "IGMModel", "IGMError",
+    "idm", "inertia_matrix", "ccg", "ddm",
+    "closed_loop_idm", "closed_loop_inertia_matrix", "closed_loop_ccg", "closed_loop_ddm",
+]
+
+__version__ = "0.1.0"

@@ -1,0 +1,481 @@
+"""Geometric constraint equations of closed loops and their solution [cgel] (guide §1.5, §2.2.2).
+
+A loop is cut at joint k; frame k+B is fixed on the other link and aligned with frame k, so
+going round the loop gives the identity (guide eq. 1.7)::
+
+    k+BTj ... iTk = I4          i.e.   k+BTk(q) = I4
+
+(:func:`loop_constraints`).  These equations fix the passive and cut joint variables as
+functions of the active ones:
+
+- :func:`solve_loops` solves them numerically (damped Gauss–Newton from a start point) for
+  any loop;
+- :func:`loop_solution` gives them in closed form for planar loops (all joint axes
+  parallel) with three unknown revolute joints — a parallelogram (SR400) gives linear
+  relations, any other planar loop the two assembly modes of a triangle (AKR-3000).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Mapping, Sequence
+
+import numpy as np
+import sympy
+
+from symoro.core.equations import EquationSystem
+from symoro.core.model import Model
+from symoro.geometry.transforms import _compose, _outputs, elementary_ops, new_system
+from symoro.robot import Robot
+
+__all__ = ["loop_constraints", "loop_solution", "solve_loops", "LoopError", "unknown_joints",
+           "planar_loop"]
+
+
+class LoopError(ValueError):
+    """The loops could not be closed (no solution found, or none in closed form)."""
+
+
+def _check_loops(robot: Robot) -> None:
+    if not robot.loops:
+        raise ValueError(f"{robot.name}: no closed loop, so no loop constraint equations")
+
+
+def loop_constraints(robot: Robot) -> Model:
+    """The geometric constraint equations of every loop, ``k+BTk = I4`` [cgel] (eq. 1.7).
+
+    Returns
+    -------
+    Model
+        ``result`` stacks, for each loop (k, k+B) of ``robot.loops``, the 4 × 4 matrix
+        ``k+BTk`` computed along the tree (fast form, intermediate variables named); the
+        constraint equations are ``result == I4`` block by block (guide eq. 1.8: at most six
+        independent equations for a spatial loop, three for a planar one).
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> cgel = sm.loop_constraints(sm.robots.load("sr400"))
+    >>> cgel.result.shape
+    (4, 4)
+    """
+    _check_loops(robot)
+    es = new_system(robot)
+    blocks = []
+    for k, kb in robot.loops:
+        T = _compose(robot, es, kb, k, customise=True)
+        blocks.append(_outputs(es, f"T{kb}_{k}_", T))
+    return es.model("cgel", sympy.Matrix.vstack(*blocks), robot=robot,
+                    title=f"Geometric constraint equations of the loops of {robot.name}: "
+                          "k+BTk = I4").pruned()
+
+
+def unknown_joints(robot: Robot) -> tuple[int, ...]:
+    """The joints the loop equations solve for: passive (μ = 0) and cut joints."""
+    return tuple(j for j in range(1, robot.nj + 1)
+                 if robot.frame(j).mu == 0 and not robot.frame(j).is_fixed)
+
+
+def _residual_function(robot: Robot, model: Model):
+    function = model.compile()
+    entries = list(model.result)
+
+    def residual(values: Mapping[str, float]) -> np.ndarray:
+        outputs = function(**{s.name: values[s.name] for s in model.inputs})
+        out = []
+        for n in range(len(robot.loops)):
+            for r in range(3):
+                for c in range(4):
+                    entry = entries[16 * n + 4 * r + c]
+                    value = outputs[entry.name] if isinstance(entry, sympy.Symbol) \
+                        else float(entry)
+                    out.append(value - (1.0 if r == c else 0.0))
+        return np.array(out, dtype=float)
+
+    return residual
+
+
+def solve_loops(robot: Robot, active_values: Mapping[str, float],
+                start: Mapping[str, float] | None = None, *, tol: float = 1e-12,
+                max_iterations: int = 100, model: Model | None = None) -> dict[str, float]:
+    """The passive and cut joint variables closing every loop, numerically.
+
+    Damped Gauss–Newton (Levenberg–Marquardt) on the twelve equations ``k+BTk - I4 = 0``
+    of each loop, with a finite-difference Jacobian; it converges to the assembly mode
+    nearest to ``start`` (default: every unknown at zero).
+
+    Parameters
+    ----------
+    robot : Robot
+    active_values : mapping
+        Name -> value of the active joint variables and of every symbolic parameter the
+        loops involve.
+    start : mapping, optional
+        Initial values of the unknown joint variables, by name.
+
+    Returns
+    -------
+    dict
+        Name -> value of each passive and cut joint variable (angles not wrapped).
+
+    Raises
+    ------
+    LoopError
+        When the equations are not satisfied to ``tol`` after ``max_iterations``.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> robot = sm.robots.load("sr400").subs(sm.robots.values("sr400"))
+    >>> solved = solve_loops(robot, {"th2": 0.3, "th7": 1.2},
+    ...                      start={"th3": 2.0, "th8": -1.0, "th9": 4.0})
+    >>> round(solved["th8"], 9), round(solved["th3"] - (1.2 - 0.3 + 3.14159265358979/2), 9)
+    (-0.9, 0.0)
+    """
+    _check_loops(robot)
+    model = model or loop_constraints(robot)
+    names = [robot.frame(j).q.name for j in unknown_joints(robot)]
+    start = dict(start or {})
+    values = {s.name: float(active_values[s.name]) for s in model.inputs
+              if s.name not in names and s.name in active_values}
+    missing = [s.name for s in model.inputs if s.name not in names and s.name not in values]
+    if missing:
+        raise KeyError(f"{robot.name}: solve_loops needs value(s) for {', '.join(missing)}")
+    residual = _residual_function(robot, model)
+    x = np.array([float(start.get(name, 0.0)) for name in names])
+
+    def at(point: np.ndarray) -> np.ndarray:
+        trial = dict(values)
+        trial.update({name: float(v) for name, v in zip(names, point)})
+        return residual(trial)
+
+    r = at(x)
+    damping, stalled = 1e-3, False
+    for _ in range(max_iterations):
+        norm = float(np.linalg.norm(r))
+        if norm < tol or stalled:
+            break
+        h = 1e-7
+        J = np.column_stack([(at(x + h * e) - at(x - h * e)) / (2 * h)
+                             for e in np.eye(len(x))])
+        while True:
+            A = J.T @ J + damping * np.eye(len(x))
+            step = -np.linalg.solve(A, J.T @ r)
+            r_new = at(x + step)
+            if np.linalg.norm(r_new) < norm:
+                x, r = x + step, r_new
+                damping = max(damping / 10, 1e-15)
+                break
+            damping *= 10
+            if damping > 1e12 and norm < 1e-10:  # rounding: no step can do better
+                stalled = True
+                break
+            if damping > 1e12:
+                raise LoopError(f"{robot.name}: the loops do not close from this start "
+                                f"(residual {norm:.3g})")
+    if float(np.linalg.norm(r)) >= max(tol, 1e-10):
+        raise LoopError(f"{robot.name}: the loops did not close in {max_iterations} "
+                        f"iterations (residual {float(np.linalg.norm(r)):.3g})")
+    return {name: float(v) for name, v in zip(names, x)}
+
+
+# -- closed form for planar loops ---------------------------------------------------------
+
+def reserved_names(robot: Robot) -> set[str]:
+    """Names of every symbol of the robot description (intermediate variables avoid them)."""
+    names: set[str] = set()
+    rows = list(robot.frames) + list(robot.links) + list(robot.joints)
+    for row in rows:
+        for f in dataclasses.fields(row):
+            value = getattr(row, f.name)
+            if isinstance(value, sympy.Basic):
+                names |= {x.name for x in value.free_symbols}
+    for key in ("G", "Z", "W0", "WP0", "V0", "VP0"):
+        for value in getattr(robot, key):
+            names |= {x.name for x in value.free_symbols}
+    return names
+
+
+def _cycle_ops(robot: Robot, k: int, kb: int) -> list[tuple[str, sympy.Expr]]:
+    """The elementary transforms whose product is ``k+BTk`` (= I4 when the loop is closed)."""
+    up, down = robot.path(kb, k)
+    ops: list[tuple[str, sympy.Expr]] = []
+    for m in up:
+        ops.extend((kind, -value) for kind, value in reversed(elementary_ops(robot.frame(m))))
+    for m in down:
+        ops.extend(elementary_ops(robot.frame(m)))
+    return ops
+
+
+@dataclasses.dataclass(frozen=True)
+class PlanarLoop:
+    """A planar loop as a closed polygon in the plane of its joint axes.
+
+    Going round the loop from frame k+B, every translation in the plane is a side
+    ``length · (cos angle, sin angle)``; the angles are sums of joint angles and constants.
+    The loop closes when ``Σ sides = 0`` and ``total`` (the rotation about the common axis
+    accumulated round the loop) is ``0 mod 2π``.
+    """
+
+    sides: tuple[tuple[sympy.Expr, sympy.Expr], ...]
+    total: sympy.Expr
+
+
+def planar_loop(robot: Robot, k: int, kb: int) -> PlanarLoop | None:
+    """The polygon of the loop cut at joint k, or None if the loop is not planar.
+
+    Planar: every revolute joint axis parallel to ``z_k``, every prismatic axis in the
+    plane; the elementary rotations about x are multiples of π/2 (guide §2.6 remark 3).
+    """
+    phi: sympy.Expr = sympy.Integer(0)
+    quarter = 0      # the current frame is Rz(phi)·Rx(quarter·π/2) in the loop's frame
+    height: sympy.Expr = sympy.Integer(0)
+    sides: list[tuple[sympy.Expr, sympy.Expr]] = []
+    for kind, value in _cycle_ops(robot, k, kb):
+        if kind == "Rz":
+            if quarter in (0, 2):
+                phi += value if quarter == 0 else -value
+            elif value != 0:
+                return None
+        elif kind == "Rx":
+            turns = value / (sympy.pi / 2)
+            if not turns.is_Integer:
+                return None
+            quarter = (quarter + int(turns)) % 4
+        elif kind == "Tx":
+            sides.append((value, phi))
+        else:  # Tz: out of the plane when z is the loop's axis, else in it
+            if quarter == 0:
+                height += value
+            elif quarter == 2:
+                height -= value
+            else:
+                sides.append((value, phi - sympy.pi / 2 if quarter == 1 else phi + sympy.pi / 2))
+    if quarter != 0 or sympy.expand(height) != 0:
+        return None
+    return PlanarLoop(tuple((sympy.expand(d), sympy.expand(a)) for d, a in sides if d != 0),
+                      sympy.expand(phi))
+
+
+def _parallel(a: sympy.Expr, b: sympy.Expr) -> int | None:
+    """0 if angles a and b are equal mod 2π, 1 if opposite, None if not structurally so."""
+    turns = sympy.expand(a - b) / sympy.pi
+    if turns.is_Integer:
+        return int(turns) % 2
+    return None
+
+
+def _merge(sides: Sequence[tuple[sympy.Expr, sympy.Expr]]) -> list[tuple[sympy.Expr, sympy.Expr]]:
+    """Consecutive sides along the same line summed (cyclically), zero sides dropped."""
+    merged: list[tuple[sympy.Expr, sympy.Expr]] = []
+    for d, a in sides:
+        if merged:
+            flip = _parallel(merged[-1][1], a)
+            if flip is not None:
+                d0, a0 = merged.pop()
+                total = sympy.expand(d0 + (-d if flip else d))
+                if total != 0:
+                    merged.append((total, a0))
+                continue
+        merged.append((d, a))
+    while len(merged) > 1:
+        flip = _parallel(merged[-1][1], merged[0][1])
+        if flip is None:
+            break
+        d_last, _ = merged.pop()
+        d0, a0 = merged[0]
+        total = sympy.expand(d0 + (-d_last if flip else d_last))
+        merged[0] = (total, a0)
+        if total == 0:
+            merged.pop(0)
+    return merged
+
+
+def _parallelogram(loop: PlanarLoop, sides: list[tuple[sympy.Expr, sympy.Expr]],
+                   unknowns: list[sympy.Symbol]) -> dict[sympy.Symbol, sympy.Expr] | None:
+    """Linear solution when the polygon is a parallelogram (guide §2.2.2 remark)."""
+    if len(sides) != 4:
+        return None
+    equations = [loop.total]
+    for m in (0, 1):
+        (d1, a1), (d3, a3) = sides[m], sides[m + 2]
+        if sympy.expand(d1 ** 2 - d3 ** 2) != 0:
+            return None
+        # opposite sides are opposite vectors: same length -> directions differ by π
+        offset = sympy.pi if sympy.expand(d1 - d3) == 0 else sympy.Integer(0)
+        equations.append(a3 - a1 - offset)
+    solution = sympy.linsolve(equations, unknowns)
+    if not isinstance(solution, sympy.FiniteSet) or len(solution) != 1:
+        return None
+    values = next(iter(solution))
+    if any(v.free_symbols & set(unknowns) for v in values):
+        return None
+    return {q: _wrap_constant(v) for q, v in zip(unknowns, values)}
+
+
+def _wrap_constant(expr: sympy.Expr) -> sympy.Expr:
+    """The constant multiple of π of a linear expression brought into (-π, π]."""
+    constant = sum((t for t in sympy.Add.make_args(expr) if not t.free_symbols),
+                   sympy.Integer(0))
+    turns = constant / sympy.pi
+    if not turns.is_Rational:
+        return expr
+    wrapped = turns - 2 * sympy.ceiling((turns - 1) / 2)  # into (-1, 1]
+    return expr - constant + wrapped * sympy.pi
+
+
+def _triangle(es: EquationSystem, loop: PlanarLoop, sides: list[tuple[sympy.Expr, sympy.Expr]],
+              unknowns: list[sympy.Symbol], branch: int, tag: str,
+              ) -> dict[sympy.Symbol, sympy.Expr]:
+    """The general planar solution: ``e(x)V1 + e(y)V2 + V0 = 0`` (a triangle, 2 modes).
+
+    x and y are the rotations after the first and the second unknown joint; the squared
+    norm of ``e(y)V2`` gives ``X sin x + Y cos x = Z`` (Paul's type 2, guide table 2.1).
+    """
+    coefficient = {q: [sympy.diff(a, q) for _, a in sides] for q in unknowns}
+    groups: dict[frozenset, list[int]] = {}
+    for n in range(len(sides)):
+        key = frozenset(q for q in unknowns if coefficient[q][n] != 0)
+        groups.setdefault(key, []).append(n)
+    singles = [key for key in groups if len(key) == 1]
+    doubles = [key for key in groups if len(key) == 2]
+    if len(singles) != 1 or len(doubles) != 1 or not singles[0] < doubles[0]:
+        raise LoopError("the loop's unknown joints do not split it into a triangle")
+    (qa,) = singles[0]
+    (qb,) = doubles[0] - singles[0]
+    (qc,) = set(unknowns) - {qa, qb}
+    sa = coefficient[qa][groups[singles[0]][0]]
+    sb = coefficient[qb][groups[doubles[0]][0]]
+    sc = sympy.diff(loop.total, qc)
+    x_part, y_part = sa * qa, sa * qa + sb * qb
+
+    def vector(indices: list[int], shift: sympy.Expr) -> sympy.Matrix:
+        total = sympy.zeros(2, 1)
+        for n in indices:
+            d, a = sides[n]
+            angle = sympy.expand(a - shift)
+            total += d * sympy.Matrix([es.cos(angle), es.sin(angle)])
+        return total
+
+    full = frozenset(unknowns)
+    V1 = vector(groups[singles[0]], x_part)
+    V2 = vector(groups[doubles[0]], y_part)
+    V0 = vector(groups.get(frozenset(), []), sympy.Integer(0))
+    V0 += vector(groups.get(full, []), loop.total)
+    if any(len(key) not in (0, 1, 2, 3) for key in groups) or not V1.norm() or not V2.norm():
+        raise LoopError("degenerate planar loop")
+    name = lambda base: f"{base}L{tag}"  # noqa: E731 - short local namer
+    A = sympy.Matrix([es.assign(name("AX"), V1[0]), es.assign(name("AY"), V1[1])])
+    B = sympy.Matrix([es.assign(name("BX"), V2[0]), es.assign(name("BY"), V2[1])])
+    C = sympy.Matrix([es.assign(name("CX"), V0[0]), es.assign(name("CY"), V0[1])])
+    X = es.assign(name("X"), A[0] * C[1] - A[1] * C[0])
+    Y = es.assign(name("Y"), A[0] * C[0] + A[1] * C[1])
+    Z = es.assign(name("Z"), (B[0] ** 2 + B[1] ** 2 - A[0] ** 2 - A[1] ** 2
+                              - C[0] ** 2 - C[1] ** 2) / 2)
+    D = es.assign(name("D"), X ** 2 + Y ** 2)
+    R = es.assign(name("RT"), sympy.sqrt(D - Z ** 2))
+    s_x = es.assign(name("SX"), (X * Z + branch * Y * R) / D)
+    c_x = es.assign(name("CX"), (Y * Z - branch * X * R) / D)
+    x = es.assign(name("XA"), sympy.atan2(s_x, c_x))
+    E = sympy.Matrix([es.assign(name("EX"), -(c_x * A[0] - s_x * A[1] + C[0])),
+                      es.assign(name("EY"), -(s_x * A[0] + c_x * A[1] + C[1]))])
+    y = es.assign(name("YA"), sympy.atan2(B[0] * E[1] - B[1] * E[0],
+                                          B[0] * E[0] + B[1] * E[1]))
+    rest = sympy.expand(loop.total - sa * qa - sb * qb - sc * qc)  # the known part
+    return {qa: sa * x, qb: sb * (y - x), qc: sc * (-rest - y)}
+
+
+def _branches(robot: Robot, branch: int | Sequence[int]) -> list[int]:
+    values = [branch] * len(robot.loops) if isinstance(branch, int) else list(branch)
+    if len(values) != len(robot.loops) or any(b not in (1, -1) for b in values):
+        raise ValueError(f"{robot.name}: branch must be 1 or -1, or one of them per loop "
+                         f"({len(robot.loops)} loop(s)), got {branch!r}")
+    return values
+
+
+def loop_solution(robot: Robot, branch: int | Sequence[int] = 1, *,
+                  parallelogram: bool = True) -> Model:
+    """The passive and cut joint variables as closed-form functions of the active ones [cgel].
+
+    Planar loops (guide §2.6 remark 3) with three unknown revolute joints are solved one
+    after the other (a loop whose other joints are known, the solved ones included):
+
+    - a parallelogram (equal opposite sides, e.g. SR400, guide §2.2.2 remark) gives
+      linear relations, opposite links staying parallel;
+    - any other planar loop is a triangle between the three unknown joint axes: an equation
+      ``X sin x + Y cos x = Z`` (Paul's type 2) whose two solutions are the two assembly
+      modes, chosen by ``branch`` (1 or -1, one value or one per loop).
+
+    Parameters
+    ----------
+    robot : Robot
+    branch : int or sequence of int
+        The sign ε of the square root for the triangle solutions.
+    parallelogram : bool
+        Use the linear parallelogram solution when it applies (else the triangle).
+
+    Returns
+    -------
+    Model
+        Outputs named by the joint variables (``th3``…), ``result`` the column of them in
+        the order of :func:`unknown_joints`.
+
+    Raises
+    ------
+    LoopError
+        When a loop is not planar or does not have three unknown revolute joints: use
+        :func:`solve_loops` (numeric) instead.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> solution = loop_solution(sm.robots.load("sr400"))
+    >>> [(str(s), str(e)) for s, e in solution.equations]
+    [('th3', '-th2 + th7 + pi/2'), ('th8', 'th2 - th7'), ('th9', '-th2 + th7 + pi')]
+    """
+    _check_loops(robot)
+    branches = _branches(robot, branch)
+    unknown_all = {robot.frame(j).q: j for j in unknown_joints(robot)}
+    es = new_system(robot)
+    es.reserve(reserved_names(robot) - {q.name for q in unknown_all})
+    solved: dict[sympy.Symbol, sympy.Expr] = {}
+    pending = list(enumerate(robot.loops))
+    while pending:
+        progress = False
+        for entry in list(pending):
+            n, (k, kb) = entry
+            loop = planar_loop(robot, k, kb)
+            if loop is None:
+                raise LoopError(f"{robot.name}: the loop cut at joint {k} is not planar: no "
+                                "closed form here, use solve_loops (numeric)")
+            involved = set(loop.total.free_symbols)
+            for d, a in loop.sides:
+                involved |= d.free_symbols | a.free_symbols
+            unknown = sorted((q for q in involved if q in unknown_all and q not in solved),
+                             key=lambda q: unknown_all[q])
+            if not unknown:
+                pending.remove(entry)
+                continue
+            lengths = set().union(*(d.free_symbols for d, _ in loop.sides)) \
+                if loop.sides else set()
+            if len(unknown) != 3 or lengths & set(unknown):
+                continue
+            sides = _merge(loop.sides)
+            values = _parallelogram(loop, sides, unknown) if parallelogram else None
+            if values is None:
+                values = _triangle(es, loop, sides, unknown, branches[n], str(n + 1))
+            for q in unknown:
+                solved[q] = es.output(q.name, values[q])
+            pending.remove(entry)
+            progress = True
+        if not progress and pending:
+            loops = ", ".join(str(robot.loops[n][0]) for n, _ in pending)
+            raise LoopError(f"{robot.name}: no closed form for the loop(s) cut at joint(s) "
+                            f"{loops} (a planar loop needs exactly three unknown revolute "
+                            "joints once the others are known): use solve_loops (numeric)")
+    order = [q for q in unknown_all if q in solved]
+    missing = [q.name for q in unknown_all if q not in solved]
+    if missing:
+        raise LoopError(f"{robot.name}: the loops do not involve {', '.join(missing)}")
+    return es.model("cgel", sympy.Matrix([solved[q] for q in order]), robot=robot,
+                    title=f"Closed-form solution of the loops of {robot.name}").pruned()

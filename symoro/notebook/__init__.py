@@ -1,0 +1,33 @@
+"""The Jupyter layer: rich display, the parameter-table editor, the model menu, the 3-D viewer
+and plots (SPEC §6).
+
+The widgets need the ``notebook`` extra (ipywidgets, meshcat, matplotlib); they are imported
+on first use, so that ``import symoro`` and the HTML/LaTeX display of robots and models stay
+light.
+
+>>> import symoro.notebook as nb
+>>> sorted(nb.__all__)[:3]
+['ModelMenu', 'RobotEditor', 'RobotViewer']
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+__all__ = ["RobotEditor", "ModelMenu", "RobotViewer", "plots", "display"]
+
+_LAZY = {"RobotEditor": "symoro.notebook.editor", "ModelMenu": "symoro.notebook.menu",
+         "RobotViewer": "symoro.notebook.viewer", "plots": "symoro.notebook.plots",
+         "display": "symoro.notebook.display"}
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(f"module 'symoro.notebook' has no attribute {name!r}")
+    module = importlib.import_module(_LAZY[name])
+    return module if module.__name__.endswith(name) else getattr(module, name)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
