@@ -20,12 +20,13 @@ lab: $(STAMP)
 # tutorial notebooks under nbval, and the JupyterLab browser test (skipped without Chromium
 # unless SYMORO_REQUIRE_BROWSER=1).
 test: $(STAMP)
-	$(BIN)/python -m pytest tests symoro
+	$(BIN)/python -m pytest tests
+	$(BIN)/python -m pytest --doctest-modules symoro
 	$(BIN)/python -m pytest --nbval notebooks --nbval-current-env \
 		--nbval-sanitize-with notebooks/nbval_sanitize.cfg -p no:cacheprovider -o addopts=""
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest tests symoro -m "not browser" -x -q
+	$(BIN)/python -m pytest tests -m "not browser" -x -q
 
 bench: $(STAMP)
 	for b in benchmarks/bench_*.py; do $(BIN)/python $$b || exit 1; done
