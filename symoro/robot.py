@@ -563,6 +563,23 @@ class Robot:
         """Joints of the equivalent tree that are not fixed (σ ≠ 2), 1..NL."""
         return tuple(f.j for f in self.frames[: self.nl] if f.sigma != 2)
 
+    def symbol_names(self) -> set[str]:
+        """Names of every symbol the description uses (intermediate variables avoid them).
+
+        >>> sorted(Robot.serial(1).symbol_names())[:4]
+        ['CX1', 'CY1', 'CZ1', 'FS1']
+        """
+        names: set[str] = set()
+        for row in (*self.frames, *self.links, *self.joints):
+            for f in dataclasses.fields(row):
+                value = getattr(row, f.name)
+                if isinstance(value, sympy.Basic):
+                    names |= {s.name for s in value.free_symbols}
+        for key in ("G", "Z", "W0", "WP0", "V0", "VP0"):
+            for value in getattr(self, key):
+                names |= {s.name for s in value.free_symbols}
+        return names
+
     def _repr_html_(self) -> str:
         from symoro.notebook.display import robot_html  # notebooks only: imported lazily
 

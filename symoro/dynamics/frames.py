@@ -52,17 +52,8 @@ def cross(a: sympy.Matrix, b: sympy.Matrix) -> sympy.Matrix:
 
 
 def robot_symbol_names(robot: Robot) -> set[str]:
-    """Every symbol name a robot's description uses: intermediate variables must avoid them."""
-    names: set[str] = set()
-    rows = list(robot.frames) + list(robot.links) + list(robot.joints)
-    for row in rows:
-        for value in vars(row).values():
-            if isinstance(value, sympy.Basic):
-                names |= {s.name for s in value.free_symbols}
-    for key in ("G", "Z", "W0", "WP0", "V0", "VP0"):
-        for value in getattr(robot, key):
-            names |= {s.name for s in value.free_symbols}
-    return names
+    """Every symbol name a robot's description uses: see :meth:`Robot.symbol_names`."""
+    return robot.symbol_names()
 
 
 def link_system(robot: Robot, outputs: tuple[str, ...] = ()) -> EquationSystem:

@@ -183,17 +183,7 @@ def solve_loops(robot: Robot, active_values: Mapping[str, float],
 
 def reserved_names(robot: Robot) -> set[str]:
     """Names of every symbol of the robot description (intermediate variables avoid them)."""
-    names: set[str] = set()
-    rows = list(robot.frames) + list(robot.links) + list(robot.joints)
-    for row in rows:
-        for f in dataclasses.fields(row):
-            value = getattr(row, f.name)
-            if isinstance(value, sympy.Basic):
-                names |= {x.name for x in value.free_symbols}
-    for key in ("G", "Z", "W0", "WP0", "V0", "VP0"):
-        for value in getattr(robot, key):
-            names |= {x.name for x in value.free_symbols}
-    return names
+    return robot.symbol_names()
 
 
 def _cycle_ops(robot: Robot, k: int, kb: int) -> list[tuple[str, sympy.Expr]]:

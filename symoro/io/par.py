@@ -50,7 +50,7 @@ from typing import Callable, Sequence
 import sympy
 
 from symoro.io.expr import ExpressionError, format_expression, parse_expression
-from symoro.robot import DYNAMIC_FIELDS, Robot, RobotError, Structure
+from symoro.robot import DYNAMIC_FIELDS, Robot, RobotError
 
 __all__ = ["ParError", "load_par", "loads_par", "save_par", "dumps_par"]
 

@@ -37,10 +37,9 @@ import base64
 import dataclasses
 import html
 from pathlib import Path
-from typing import Any, Callable, Hashable, Mapping
+from typing import Any, Mapping
 
 import ipywidgets as widgets
-import sympy
 import traitlets
 from ipywidgets.widgets.widget_string import HTMLStyle, TextStyle
 

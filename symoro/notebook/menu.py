@@ -29,7 +29,7 @@ import importlib
 import inspect
 import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Mapping
 
 import ipywidgets as widgets
 

@@ -13,7 +13,7 @@ import pytest
 import umsgpack
 
 import symoro as sm
-from symoro.notebook.viewer import (FrameKinematics, LoopSolver, MeshcatServer, RobotViewer,
+from symoro.notebook.viewer import (FrameKinematics, LoopSolver, RobotViewer,
                                     ViewerError)
 from tests.mdh_reference import mdh_matrix, random_robot
 
