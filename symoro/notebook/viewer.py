@@ -780,6 +780,8 @@ class RobotViewer:
         robot, s = self.robot, self.scale
         self._vis[ROOT].delete()  # a redraw (set_robot) starts from an empty scene
         self._vis["/Axes"].set_property("visible", False)  # our own world triad replaces it
+        self._vis["/Grid"].set_property("visible", False)  # and our floor, in world z = 0
+        self._floor(g)
         # world frame (-1) and the base frame 0 at Z
         self._triad(self._path("world"), 0.7 * s)
         if np.linalg.norm(self.kinematics.Z[:3, 3]) > 1e-9:
@@ -806,6 +808,21 @@ class RobotViewer:
             else:
                 self._set(node["joint"], g.Sphere(0.12 * s), material)
             self._draw_link(frame.j)
+
+    def _floor(self, g: Any) -> None:
+        """A square grid in the world plane z = 0, sized on the robot's reach."""
+        half = max(1.2 * self._size, 5 * self.scale)
+        ticks = np.linspace(-half, half, 11)
+        ends = [(np.array([t, -half, 0.0]), np.array([t, half, 0.0])) for t in ticks]
+        ends += [(np.array([-half, t, 0.0]), np.array([half, t, 0.0])) for t in ticks]
+        points = np.array([p for pair in ends for p in pair], dtype=np.float32).T
+        path = self._path("world", "floor")
+        key = "/".join(path.path.entries)
+        geometry, material = g.PointsGeometry(points), g.LineBasicMaterial(color=0x9a9a9a)
+        lines = g.LineSegments(geometry, material)
+        for part, suffix in ((lines, "#object"), (geometry, "#geometry"), (material, "#material")):
+            part.uuid = str(uuid.uuid5(_UUID_NAMESPACE, key + suffix))  # stable static pages
+        path.set_object(lines)
 
     def _draw_link(self, j: int) -> None:
         import meshcat.geometry as g
@@ -898,8 +915,7 @@ class RobotViewer:
         shift = np.eye(4)
         shift[:3, 3] = -centre
         self._vis.set_transform(shift)
-        self._vis["/Grid"].set_transform(shift)
-        direction = np.array([1.0, 0.6, 1.25])  # three.js y-up: (x, height, -y) of the world
+        direction = np.array([1.0, 1.0, 1.25])  # three.js y-up: (x, height, -y); about 35° above
         self._vis["/Cameras/default/rotated/<object>"].set_property(
             "position", list(1.7 * radius * direction / np.linalg.norm(direction)))
 
