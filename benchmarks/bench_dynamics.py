@@ -217,6 +217,92 @@ def pinocchio_loop(calls: int) -> float | None:
     return best / calls * 1e9
 
 
+_CPP_DRIVER = string.Template(r"""
+#include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <chrono>
+#include <cstdio>
+int main() {
+  pinocchio::Model model;
+  model.gravity.linear() << $gravity;
+  std::vector<pinocchio::JointIndex> ids{0};
+  const double placement[][16] = {$placements};
+  const double body[][10] = {$bodies};
+  const int parent[] = {$parents};
+  for (int j = 0; j < $n; ++j) {
+    Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> T(placement[j]);
+    pinocchio::SE3 M(T.topLeftCorner<3, 3>(), T.topRightCorner<3, 1>());
+    ids.push_back(model.addJoint(ids[parent[j]], pinocchio::JointModelRZ(), M, "j" + std::to_string(j)));
+    Eigen::Matrix3d I;
+    I << body[j][4], body[j][5], body[j][6], body[j][5], body[j][7], body[j][8], body[j][6], body[j][8], body[j][9];
+    model.appendBodyToJoint(ids.back(), pinocchio::Inertia(body[j][0], Eigen::Vector3d(body[j][1], body[j][2], body[j][3]), I), pinocchio::SE3::Identity());
+  }
+  pinocchio::Data data(model);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant($n, 0.3), v = Eigen::VectorXd::Constant($n, -0.7),
+                  a = Eigen::VectorXd::Constant($n, 1.1);
+  double sink = 0;
+  auto t0 = std::chrono::steady_clock::now();
+  for (long i = 0; i < $calls; ++i) { q[0] += 1e-9; sink += pinocchio::rnea(model, data, q, v, a)[0]; }
+  auto t1 = std::chrono::steady_clock::now();
+  std::printf("%.3f %g\n", std::chrono::duration<double, std::nano>(t1 - t0).count() / $calls, sink);
+}
+""")
+
+
+def cpp_pinocchio_loop(calls: int) -> float | None:
+    """ns per call of Pinocchio's C++ ``rnea`` in a C++ loop, linked against the wheel's library.
+
+    The wheel ships Pinocchio's headers and library but not Eigen's headers: this needs
+    ``/usr/include/eigen3`` (Debian's libeigen3-dev) and g++; else None.
+    """
+    try:
+        import pinocchio as pin
+    except ImportError:
+        return None
+    prefix = Path(pin.__file__).resolve().parents[4]  # .../cmeel.prefix
+    eigen = Path("/usr/include/eigen3")
+    if shutil.which("g++") is None or not eigen.is_dir() or not (prefix / "include").is_dir():
+        return None
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+    from compare_pinocchio import pinocchio_twin
+
+    model = pinocchio_twin(sm.robots.load("rx90").subs(sm.robots.values("rx90")))
+    joints = range(1, model.njoints)
+    placements = ", ".join("{" + ", ".join(repr(float(x)) for x in
+                                           model.jointPlacements[i].homogeneous.ravel()) + "}"
+                           for i in joints)
+    bodies = []
+    for i in joints:
+        inertia = model.inertias[i]
+        I = inertia.inertia
+        numbers = [inertia.mass, *inertia.lever, I[0, 0], I[0, 1], I[0, 2], I[1, 1], I[1, 2],
+                   I[2, 2]]
+        bodies.append("{" + ", ".join(repr(float(x)) for x in numbers) + "}")
+    source = _CPP_DRIVER.substitute(
+        n=len(joints), calls=calls, placements=placements, bodies=", ".join(bodies),
+        parents=", ".join(str(model.parents[i]) for i in joints),
+        gravity=", ".join(repr(float(g)) for g in model.gravity.linear))
+    with tempfile.TemporaryDirectory(prefix="symoro-bench-") as folder:
+        folder = Path(folder)
+        (folder / "rnea.cpp").write_text(source)
+        built = subprocess.run(
+            ["g++", "-O2", "-DNDEBUG", "-std=c++17", "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION",
+             "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+             "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", f"-I{prefix / 'include'}", f"-I{eigen}",
+             str(folder / "rnea.cpp"), f"-L{prefix / 'lib'}", "-lpinocchio_default",
+             f"-Wl,-rpath,{prefix / 'lib'}", "-o", str(folder / "rnea")],
+            capture_output=True, text=True)
+        if built.returncode != 0:
+            print("C++ Pinocchio loop not built:", built.stderr.strip().splitlines()[-1:])
+            return None
+        best = float("inf")
+        for _ in range(3):
+            done = subprocess.run([str(folder / "rnea")], check=True, capture_output=True,
+                                  text=True)
+            best = min(best, float(done.stdout.split()[0]))
+    return best
+
+
 def numpy_batch(model: sm.Model, count: int) -> float:
     """ns per state of the compiled NumPy model evaluated over ``count`` states at once."""
     function = model.compile()
@@ -236,17 +322,23 @@ def table_speed(model: sm.Model, calls: int, states: int) -> dict:
     print("Evaluation of the RX-90 IDM")
     c_ns = c_loop(model, calls)
     pin_ns = pinocchio_loop(max(calls // 20, 1000))
+    cpp_ns = cpp_pinocchio_loop(max(calls // 4, 1000))
     np_ns = numpy_batch(model, states)
     print("(best of three runs each)")
     print(f"{'generated C, -O2, C loop':<44} {c_ns if c_ns is not None else float('nan'):>10.1f} "
           f"ns/call")
     print(f"{'pin.rnea, Python loop':<44} "
           f"{pin_ns if pin_ns is not None else float('nan'):>10.1f} ns/call")
+    print(f"{'Pinocchio C++ rnea, C++ loop':<44} "
+          f"{cpp_ns if cpp_ns is not None else float('nan'):>10.1f} ns/call"
+          + ("" if cpp_ns is not None else "  (needs g++ and libeigen3-dev)"))
     print(f"{f'compiled NumPy model, {states} states at once':<44} {np_ns:>10.1f} ns/state")
     if c_ns and pin_ns:
         print(f"ratio pin.rnea / generated C: {pin_ns / c_ns:.1f}; "
               f"pin.rnea / NumPy batch: {pin_ns / np_ns:.1f}")
-    return {"c": c_ns, "pinocchio": pin_ns, "numpy": np_ns}
+    if c_ns and cpp_ns:
+        print(f"ratio C++ rnea / generated C: {cpp_ns / c_ns:.1f}")
+    return {"c": c_ns, "pinocchio": pin_ns, "pinocchio_cpp": cpp_ns, "numpy": np_ns}
 
 
 def main(argv: list[str] | None = None) -> dict:
