@@ -64,20 +64,12 @@ def timed(builder, robot, repeat: int = 1) -> tuple[float, sm.Model]:
 
 
 def state_ops(model: sm.Model, robot: sm.Robot) -> sm.OpCount:
-    """The cost of the equations that depend on the state (q, q̇, q̈, Γ).
+    """The cost of the equations that depend on the state (q, q̇, q̈, Γ): ``Model.split``.
 
     The others use parameters only (``PISj = ZZj − YYj``, summed masses ``MTj``…): the guide
     computes them off-line (§3.5.1.2); they are counted in the total all the same.
     """
-    state = {q for q in robot.joint_variables if q is not None}
-    for joint in robot.joints:
-        state |= {x for x in (joint.QP, joint.QDP, joint.GAM) if isinstance(x, sympy.Symbol)}
-    total = sm.OpCount()
-    for symbol, rhs in model.equations:
-        if rhs.free_symbols & state:
-            state.add(symbol)
-            total = total + sm.count_ops(rhs)
-    return total
+    return model.split(robot.state_symbols())[1].ops()
 
 
 def table_counts(repeat: int) -> dict:

@@ -580,6 +580,23 @@ class Robot:
                 names |= {s.name for s in value.free_symbols}
         return names
 
+    def state_symbols(self) -> set[sympy.Symbol]:
+        """Symbols of the state: joint variables, QP, QDP, GAM and the base motion.
+
+        Everything else in the description is a parameter (see :meth:`Model.split`).
+
+        >>> sorted(s.name for s in Robot.serial(1).state_symbols())
+        ['GAM1', 'QDP1', 'QP1', 'th1']
+        """
+        state = {q for q in self.joint_variables if q is not None}
+        for joint in self.joints:
+            for value in (joint.QP, joint.QDP, joint.GAM):
+                state |= value.free_symbols
+        for key in ("W0", "WP0", "V0", "VP0"):
+            for value in getattr(self, key):
+                state |= value.free_symbols
+        return state
+
     def _repr_html_(self) -> str:
         from symoro.notebook.display import robot_html  # notebooks only: imported lazily
 

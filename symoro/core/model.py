@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Iterable, Mapping
 
 import numpy as np
 import sympy
@@ -130,6 +130,44 @@ class Model:
             equations.extend(by_slot.get(i, []))
             equations.append((symbol, reduced[i]))
         return replace(self, equations=tuple(equations))
+
+    def split(self, state: "Iterable[sympy.Symbol | str]") -> tuple["Model", "Model"]:
+        """Separate what depends on the parameters only from what depends on the state.
+
+        Equations whose right-hand sides involve no ``state`` symbol, directly or through
+        earlier equations (``PISj = ZZj - YYj``, summed masses…), are constants of the robot:
+        the guide computes them off-line (§3.5.1.2).  Returns ``(offline, online)``: the
+        offline model's outputs are the constants the online model takes as inputs, so that
+        ``online.evaluate(values | offline.evaluate(values))`` gives the outputs.
+
+        >>> import sympy
+        >>> from symoro.core.equations import EquationSystem
+        >>> a, b, q = sympy.symbols("a b q", real=True)
+        >>> es = EquationSystem()
+        >>> y = es.output("Y", es.assign("K", a - b) * sympy.cos(q))
+        >>> offline, online = es.model("demo", sympy.Matrix([y])).split([q])
+        >>> offline.equations, online.inputs
+        (((K, a - b),), (K, q))
+        """
+        live = {sympy.Symbol(s, real=True) if isinstance(s, str) else s for s in state}
+        constant, varying = [], []
+        for symbol, rhs in self.equations:
+            if rhs.free_symbols & live or symbol in self.outputs:
+                live.add(symbol)
+                varying.append((symbol, rhs))
+            else:
+                constant.append((symbol, rhs))
+        needed = set()
+        for _, rhs in varying:
+            needed |= rhs.free_symbols
+        needed |= self.result.free_symbols
+        exported = tuple(s for s, _ in constant if s in needed)
+        offline = replace(self, name=f"{self.name}_offline", title=f"{self.title}: constants",
+                          equations=tuple(constant), outputs=exported,
+                          result=sympy.ImmutableMatrix([list(exported)]) if exported
+                          else sympy.ImmutableMatrix.zeros(1, 0)).pruned()
+        online = replace(self, name=f"{self.name}_online", equations=tuple(varying))
+        return offline, online
 
     # -- numbers ------------------------------------------------------------------------
     def compile(self) -> Callable[..., dict[str, Any]]:
