@@ -20,7 +20,6 @@ import argparse
 import shutil
 import string
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -192,11 +191,9 @@ def pinocchio_loop(calls: int) -> float | None:
         import pinocchio as pin
     except ImportError:
         return None
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
-    from compare_pinocchio import pinocchio_twin
+    from symoro.interop.pinocchio import to_pinocchio
 
-    numeric = sm.robots.load("rx90").subs(sm.robots.values("rx90"))
-    model = pinocchio_twin(numeric)
+    model = to_pinocchio(sm.robots.load("rx90"), sm.robots.values("rx90")).model
     data = model.createData()
     rng = np.random.default_rng(0)
     q, v, a = (rng.uniform(-2, 2, 6) for _ in range(3))
@@ -255,10 +252,9 @@ def cpp_pinocchio_loop(calls: int) -> float | None:
     eigen = Path("/usr/include/eigen3")
     if shutil.which("g++") is None or not eigen.is_dir() or not (prefix / "include").is_dir():
         return None
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
-    from compare_pinocchio import pinocchio_twin
+    from symoro.interop.pinocchio import to_pinocchio
 
-    model = pinocchio_twin(sm.robots.load("rx90").subs(sm.robots.values("rx90")))
+    model = to_pinocchio(sm.robots.load("rx90"), sm.robots.values("rx90")).model
     joints = range(1, model.njoints)
     placements = ", ".join("{" + ", ".join(repr(float(x)) for x in
                                            model.jointPlacements[i].homogeneous.ravel()) + "}"

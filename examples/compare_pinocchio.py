@@ -1,12 +1,9 @@
 """Check symoro's dynamic models of the RX-90 against Pinocchio (``pip install pin``).
 
-Run: ``python examples/compare_pinocchio.py``.  The Pinocchio twin of an MDH robot is built
-here from the table itself: frame j is a revolute (prismatic) joint about (along) its z axis,
-placed by ``Rot(z,γ) Trans(z,b) Rot(x,α) Trans(x,d)`` and the constant part of
-``Rot(z,θ) Trans(z,r)``; SYMORO's inertia about Oj becomes Pinocchio's inertia about the
-centre of mass, ``I_c = I_O − M (|c|² I − c cᵀ)`` with ``c = MS / M``; the rotor inertias are
-Pinocchio's ``armature``.  Friction (``FS sign(q̇) + FV q̇``) is Pinocchio-free, so it is
-added to (removed from) Pinocchio's torques.
+Run: ``python examples/compare_pinocchio.py``.  The Pinocchio twin of the MDH table comes from
+:func:`symoro.interop.pinocchio.to_pinocchio` (rotor inertias as Pinocchio's ``armature``);
+friction (``FS sign(q̇) + FV q̇``) is not in Pinocchio's model, so it is added to (removed
+from) Pinocchio's torques.
 """
 
 from __future__ import annotations
@@ -14,54 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 import symoro as sm
-
-
-def _rz(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
-
-
-def _rx(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
-
-
-def _tz(x: float) -> np.ndarray:
-    T = np.eye(4)
-    T[2, 3] = x
-    return T
-
-
-def _tx(x: float) -> np.ndarray:
-    T = np.eye(4)
-    T[0, 3] = x
-    return T
-
-
-def pinocchio_twin(robot: sm.Robot):
-    """The Pinocchio model of a serial or tree robot with numeric parameters (no σ = 2)."""
-    import pinocchio as pin
-
-    model = pin.Model()
-    model.gravity = pin.Motion(np.array([float(g) for g in robot.G]), np.zeros(3))
-    ids = {0: 0}
-    for j in robot.moving_joints:
-        f = robot.frame(j)
-        q = f.q
-        offset = {q: 0}
-        T = (_rz(float(f.gamma)) @ _tz(float(f.b)) @ _rx(float(f.alpha)) @ _tx(float(f.d))
-             @ _rz(float(f.theta.xreplace(offset))) @ _tz(float(f.r.xreplace(offset))))
-        joint = pin.JointModelRZ() if f.sigma == 0 else pin.JointModelPZ()
-        ids[j] = model.addJoint(ids[f.ant], joint, pin.SE3(T[:3, :3].copy(), T[:3, 3].copy()),
-                                f"joint{j}")
-        link = robot.link(j)
-        mass = float(link.M)
-        com = np.array([float(link.MX), float(link.MY), float(link.MZ)]) / mass
-        inertia = np.array(link.inertia.evalf(), dtype=float)
-        inertia -= mass * (com @ com * np.eye(3) - np.outer(com, com))
-        model.appendBodyToJoint(ids[j], pin.Inertia(mass, com, inertia), pin.SE3.Identity())
-    model.armature = np.array([float(robot.link(j).IA) for j in robot.moving_joints])
-    return model
+from symoro.interop.pinocchio import to_pinocchio
 
 
 def main() -> float:
@@ -72,7 +22,7 @@ def main() -> float:
     numeric = robot.subs(values)
     for j in range(1, 7):  # no external wrench: Pinocchio's fext would be the opposite
         numeric = numeric.replace_link(j, FX=0, FY=0, FZ=0, CX=0, CY=0, CZ=0)
-    model = pinocchio_twin(numeric)
+    model = to_pinocchio(numeric).model
     data = model.createData()
     FS = np.array([float(numeric.link(j).FS) for j in range(1, 7)])
     FV = np.array([float(numeric.link(j).FV) for j in range(1, 7)])

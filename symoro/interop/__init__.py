@@ -1,0 +1,1 @@
+"""Bridges to other robotics tools (Pinocchio now; URDF later)."""

@@ -1,0 +1,146 @@
+"""A Pinocchio model of an MDH robot, to compare symoro's models with an independent engine.
+
+Frame j becomes the frame of a Pinocchio joint (``JointModelRZ`` if revolute, ``JointModelPZ``
+if prismatic) placed in its parent's joint frame by ``Rot(z,γ) Trans(z,b) Rot(x,α) Trans(x,d)``
+times the constant part of ``Rot(z,θ) Trans(z,r)`` (guide eq. 1.3: Rot(z) commutes with
+Trans(z), so θ = q + θ0 splits).  Fixed frames (σ = 2) are folded into the placement of their
+children and their links are appended to the moving parent.  SYMORO's inertia about Oj becomes
+Pinocchio's inertia about the centre of mass, ``I_c = I_O − M (|c|² I − c cᵀ)`` with
+``c = MS / M``; the rotor inertias IA are Pinocchio's ``armature``.  Friction and the wrench the
+links exert on the environment have no place in Pinocchio's model: add ``FS sign(q̇) + FV q̇``
+to its torques, and pass the wrench as ``fext`` with the opposite sign (force on the link).
+
+Pinocchio is an optional dependency (``pip install pin``), imported when a model is built.
+
+Examples
+--------
+>>> import symoro as sm
+>>> from symoro.interop.pinocchio import to_pinocchio
+>>> twin = to_pinocchio(sm.robots.load("rx90"), sm.robots.values("rx90"))  # doctest: +SKIP
+>>> twin.model.nq                                                           # doctest: +SKIP
+6
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import numpy as np
+import sympy
+
+from symoro.robot import Robot
+
+__all__ = ["PinocchioTwin", "to_pinocchio", "mdh_matrix"]
+
+
+def mdh_matrix(gamma: float, b: float, alpha: float, d: float, theta: float,
+               r: float) -> np.ndarray:
+    """``Rot(z,γ) Trans(z,b) Rot(x,α) Trans(x,d) Rot(z,θ) Trans(z,r)`` as a 4×4 array."""
+    def rot_z(a: float) -> np.ndarray:
+        c, s = np.cos(a), np.sin(a)
+        return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+    def trans(x: float = 0.0, z: float = 0.0) -> np.ndarray:
+        T = np.eye(4)
+        T[0, 3], T[2, 3] = x, z
+        return T
+
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    rot_x = np.array([[1.0, 0, 0, 0], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1]])
+    return rot_z(gamma) @ trans(z=b) @ rot_x @ trans(x=d) @ rot_z(theta) @ trans(z=r)
+
+
+@dataclass(frozen=True)
+class PinocchioTwin:
+    """The Pinocchio model and where each MDH frame sits in it.
+
+    ``joint_of[j]`` is the Pinocchio joint carrying frame j (0 for the base) and
+    ``offset[j]`` the 4×4 placement of frame j in that joint's frame (identity for moving
+    frames); ``joints`` lists the MDH joints in Pinocchio's q order.
+    """
+
+    model: Any
+    joint_of: dict[int, int]
+    offset: dict[int, np.ndarray]
+    joints: tuple[int, ...]
+
+    def configuration(self, values: Mapping[str, float], robot: Robot,
+                      key: str = "q") -> np.ndarray:
+        """q (``key="q"``), q̇ (``"QP"``), q̈ (``"QDP"``) or Γ (``"GAM"``) in Pinocchio's order."""
+        out = []
+        for j in self.joints:
+            symbol = robot.frame(j).q if key == "q" else getattr(robot.joint(j), key)
+            out.append(float(values[symbol.name]))
+        return np.array(out)
+
+    def frame_placement(self, data: Any, j: int) -> np.ndarray:
+        """``0Tj`` from Pinocchio's data after ``forwardKinematics``."""
+        return data.oMi[self.joint_of[j]].homogeneous @ self.offset[j]
+
+
+def _number(value: sympy.Expr, where: str) -> float:
+    if value.free_symbols:
+        names = ", ".join(sorted(s.name for s in value.free_symbols))
+        raise ValueError(f"{where}: needs a numeric value for {names} (pass values=...)")
+    return float(value)
+
+
+def to_pinocchio(robot: Robot, values: Mapping[str, float] | None = None) -> PinocchioTwin:
+    """The Pinocchio twin of the (equivalent) tree of ``robot`` with numeric parameters.
+
+    Parameters
+    ----------
+    robot : Robot
+        A fixed-base robot; for closed loops only the equivalent tree (frames 1..NL) is built.
+    values : mapping, optional
+        Numeric values of the parameters (e.g. ``symoro.robots.values(name)``).
+
+    Raises
+    ------
+    ImportError
+        When Pinocchio is not installed.
+    ValueError
+        When a parameter has no numeric value, or the base is floating or mobile.
+    """
+    try:
+        import pinocchio as pin
+    except ImportError as error:  # optional dependency
+        raise ImportError("to_pinocchio needs Pinocchio: pip install pin") from error
+    if robot.has_moving_base:
+        raise ValueError(f"{robot.name}: only fixed-base robots have a Pinocchio twin here")
+    if values:
+        robot = robot.subs({k: v for k, v in values.items()
+                            if k not in {s.name for s in robot.state_symbols()}})
+    model = pin.Model()
+    model.gravity = pin.Motion(np.array([_number(g, "G") for g in robot.G]), np.zeros(3))
+    joint_of: dict[int, int] = {0: 0}
+    offset: dict[int, np.ndarray] = {0: np.eye(4)}
+    joints = []
+    armature = []
+    for j in range(1, robot.nl + 1):
+        frame, link = robot.frame(j), robot.link(j)
+        at_zero = {frame.q: sympy.Integer(0)} if frame.q is not None else {}
+        parameters = [_number(getattr(frame, key).xreplace(at_zero), f"{key}, frame {j}")
+                      for key in ("gamma", "b", "alpha", "d", "theta", "r")]
+        placement = offset[frame.ant] @ mdh_matrix(*parameters)
+        if frame.sigma == 2:
+            joint_of[j], offset[j] = joint_of[frame.ant], placement
+        else:
+            joint = pin.JointModelRZ() if frame.sigma == 0 else pin.JointModelPZ()
+            se3 = pin.SE3(placement[:3, :3].copy(), placement[:3, 3].copy())
+            joint_of[j] = model.addJoint(joint_of[frame.ant], joint, se3, f"joint{j}")
+            offset[j] = np.eye(4)
+            joints.append(j)
+            armature.append(_number(link.IA, f"IA, link {j}"))
+        mass = _number(link.M, f"M, link {j}")
+        if mass > 0:
+            com = np.array([_number(getattr(link, k), f"{k}, link {j}")
+                            for k in ("MX", "MY", "MZ")]) / mass
+            inertia_o = np.array([[_number(x, f"inertia, link {j}") for x in row]
+                                  for row in link.inertia.tolist()])
+            inertia_c = inertia_o - mass * (com @ com * np.eye(3) - np.outer(com, com))
+            body = pin.SE3(offset[j][:3, :3].copy(), offset[j][:3, 3].copy())
+            model.appendBodyToJoint(joint_of[j], pin.Inertia(mass, com, inertia_c), body)
+    model.armature = np.array(armature)
+    return PinocchioTwin(model=model, joint_of=joint_of, offset=offset, joints=tuple(joints))
