@@ -31,6 +31,25 @@ antecedent j (``jPk = 0``, a wrist), ``jRk (Mk kV̇k) = Mk jV̇j``, so the mass 
 added to j's own as ``MTj = Mj + Mk`` and left out of ``Fk`` (three products and two sums
 fewer per such link; ``Ek`` then lacks ``Mk V̇k``, which only ``Ej`` needed).
 
+Two more savings, exact for any robot (they rest on identities of rotations, not on the
+values of the parameters):
+
+- when ``zk`` is a coordinate axis ``±e_m`` of frame j = a(k) (γk, αk multiples of π/2), a
+  rotation about ``zk`` keeps the part of ω orthogonal to it, so ``U33k = −(ωk1² + ωk2²)``
+  equals ``Ummj`` (:meth:`NewtonEuler.known_u33`): one sum fewer per such link;
+- for two parallel revolute joints (``γk = αk = 0``) the two rotations about z compose with
+  the sum of the angles, ``Rot(z,θj) Rot(z,θk) = Rot(z,θj+θk)`` (guide eq. 1.3; the
+  ``C23``, ``S23`` of the fast geometric model, §2.2.3, here formed as products): ``kωk``
+  and ``kω̇k`` are taken from link ``a(j)`` directly when that is cheaper (a vertical first
+  axis followed by two parallel ones, :meth:`NewtonEuler._summed_rotation`), and the plane
+  part of ``knk`` goes to ``a(j)`` in one rotation, so that the part of ``jnj`` that only
+  one row of ``a(j)Rj`` needs is not formed in full (:meth:`NewtonEuler._moment_to_parent`).
+  The x, y components of ``Nj`` then lack that of ``jRk knk`` (z, the torque, is complete).
+
+For the RX-90 with every parameter symbolic and the wrench on link 6 only, these bring the
+IDM from 300 multiplications and 306 additions to 298 and 299, the CCG from 285/279 to
+277/262.
+
 Frames with σj = 2 carry a link but no joint: they get no torque.
 
 Examples
@@ -54,8 +73,9 @@ import sympy
 
 from symoro.core.equations import EquationSystem
 from symoro.core.model import Model
-from symoro.dynamics.frames import (FrameGeometry, check_fixed_base, cross, link_system,
-                                    moving_links, tree_children, tree_links)
+from symoro.core.ops import count_ops
+from symoro.dynamics.frames import (FrameGeometry, _rx, _rz, check_fixed_base, cross,
+                                    link_system, moving_links, tree_children, tree_links)
 from symoro.robot import Robot, indexed_name
 
 __all__ = ["idm", "ccg", "NewtonEuler", "LinkState", "velocity_products"]
@@ -76,10 +96,13 @@ class LinkState:
 
 
 def velocity_products(es: EquationSystem, j: int, w: sympy.Matrix, wp: sympy.Matrix,
+                      u33: sympy.Expr | None = None,
                       ) -> tuple[dict[tuple[int, int], sympy.Expr], sympy.Matrix]:
     """The ω products ``DVabj`` and ``jUj = ω̇̂ + ω̂ω̂`` (guide eqs. 3.45, 3.58).
 
     ``DVaa = −ωa²`` and ``DVab = ωa ωb``; the entries of U are sums of them and of ω̇.
+    ``u33``, when given, is a value already known for ``U33j = DV11j + DV22j = −(ω1² + ω2²)``
+    (see :meth:`NewtonEuler.known_u33`).
     """
     DV = {}
     for a in range(3):
@@ -90,7 +113,7 @@ def velocity_products(es: EquationSystem, j: int, w: sympy.Matrix, wp: sympy.Mat
     U = sympy.Matrix([
         [dv(2, 2) + dv(1, 1), dv(0, 1) - wp[2], dv(0, 2) + wp[1]],
         [dv(0, 1) + wp[2], dv(0, 0) + dv(2, 2), dv(1, 2) - wp[0]],
-        [dv(0, 2) - wp[1], dv(1, 2) + wp[0], dv(0, 0) + dv(1, 1)],
+        [dv(0, 2) - wp[1], dv(1, 2) + wp[0], dv(0, 0) + dv(1, 1) if u33 is None else u33],
     ])
     U = sympy.Matrix(3, 3, [es.assign(es.name("U", 10 * (r + 1) + c + 1, j), U[r, c])
                             for r in range(3) for c in range(3)])
@@ -126,6 +149,8 @@ class NewtonEuler:
         self.qdd.update(qdd or {})
         self.gravity, self.friction, self.rotor, self.wrench = gravity, friction, rotor, wrench
         self.fold_masses = fold_masses
+        self._rows: dict[int, frozenset[int]] = {}
+        self._summed: dict[int, tuple[sympy.Expr, sympy.Expr]] = {}  # k -> C(j+k), S(j+k)
         self.geometry: dict[int, FrameGeometry] = {}
         self.state: dict[int, LinkState] = {}
         self.F: dict[int, sympy.Matrix] = {}
@@ -144,8 +169,63 @@ class NewtonEuler:
     def _ensure_U(self, j: int) -> sympy.Matrix:
         state = self.state[j]
         if state.U is None:
-            state.DV, state.U = velocity_products(self.es, j, state.w, state.wp)
+            state.DV, state.U = velocity_products(self.es, j, state.w, state.wp,
+                                                  u33=self.known_u33(j))
         return state.U
+
+    def _axis_rotation(self, j: int) -> sympy.Matrix:
+        """The constant part ``Rot(z,γj) Rot(x,αj)`` of ``a(j)Rj`` (guide eq. 1.3)."""
+        frame = self.robot.frame(j)
+        cg, sg = sympy.cos(frame.gamma), sympy.sin(frame.gamma)
+        ca, sa = sympy.cos(frame.alpha), sympy.sin(frame.alpha)
+        return (sympy.Matrix([[cg, -sg, 0], [sg, cg, 0], [0, 0, 1]])
+                * sympy.Matrix([[1, 0, 0], [0, ca, -sa], [0, sa, ca]]))
+
+    def moment_rows(self, j: int) -> frozenset[int]:
+        """The components of ``jnj`` the torques may depend on (a conservative answer).
+
+        Row z for a revolute joint's own torque; the rows that ``a(j)Rj`` sends to the
+        rows the antecedent needs (``Rot(z,θj)`` mixes x and y).
+        """
+        if j in self._rows:
+            return self._rows[j]
+        frame = self.robot.frame(j)
+        rows = {2} if frame.sigma == 0 else set()
+        if frame.ant != 0:
+            E = self._axis_rotation(j)
+            for r in self.moment_rows(frame.ant):
+                if E[r, 0] != 0 or E[r, 1] != 0:
+                    rows |= {0, 1}
+                if E[r, 2] != 0:
+                    rows.add(2)
+        self._rows[j] = result = frozenset(rows)
+        return result
+
+    def known_u33(self, k: int) -> sympy.Expr | None:
+        """``U33k`` taken from the antecedent's U, when that is free (one sum fewer).
+
+        ``kωk − kRj jωj`` is along ``zk`` (zero or ``q̇k zk``), and a rotation about ``zk``
+        keeps the norm of the part of ω orthogonal to ``zk``: ``ωk1² + ωk2² = |jωj|² −
+        (jωj·jzk)²``.  When ``jzk = ±e_m`` (γk, αk multiples of π/2, guide eq. 1.3), this is
+        ``Σ_{l≠m} ωjl²``, so ``U33k = DV11k + DV22k`` equals ``Ummj`` — computed anyway when
+        the two DV of j it sums enter ``jNOj`` (row m, through the product of inertia of
+        eq. 3.51 not involving m), or the sum itself enters j's other terms.
+        """
+        if k == 0:
+            return None
+        j = self.robot.frame(k).ant
+        if j == 0:
+            return None
+        z = self._axis_rotation(k)[:, 2]
+        axes = [m for m in range(3) if z[m] != 0]
+        if len(axes) != 1 or not z[axes[0]].is_Number or abs(z[axes[0]]) != 1:
+            return None
+        m = axes[0]
+        link = self.robot.link(j)
+        product = (link.YZ, link.XZ, link.XY)[m]
+        if product == 0 or m not in self.moment_rows(j):
+            return None
+        return self._ensure_U(j)[m, m]
 
     def forward_kinematics(self) -> None:
         """ω, ω̇ and V̇ of every link (eqs. 4.1–4.4)."""
@@ -156,18 +236,23 @@ class NewtonEuler:
             i = frame.ant
             geo = self.geometry[j] = FrameGeometry(es, robot, j)
             parent = self.state[i]
-            wi = es.assign_vector("WI", j, geo.to_child(parent.w, "WI"))
             revolute, prismatic = frame.sigma == 0, frame.sigma == 1
             qd = robot.joint(j).QP if frame.sigma != 2 else ZERO
             qdd = self.qdd.get(j, ZERO) if frame.sigma != 2 else ZERO
-            if revolute:
-                w = es.assign_vector("W", j, wi + sympy.Matrix([0, 0, qd]))
+            summed = self._summed_rotation(j)
+            if summed is not None:
+                wi, w, wp = self._parallel_velocities(j, *summed)
+                wp = es.assign_vector("WP", j, wp + sympy.Matrix([0, 0, qdd]))
             else:
-                w = wi
-            wp = geo.to_child(parent.wp, "WP")
-            if revolute:
-                wp = wp + sympy.Matrix([wi[1] * qd, -wi[0] * qd, qdd])
-            wp = es.assign_vector("WP", j, wp)
+                wi = es.assign_vector("WI", j, geo.to_child(parent.w, "WI"))
+                if revolute:
+                    w = es.assign_vector("W", j, wi + sympy.Matrix([0, 0, qd]))
+                else:
+                    w = wi
+                wp = geo.to_child(parent.wp, "WP")
+                if revolute:
+                    wp = wp + sympy.Matrix([wi[1] * qd, -wi[0] * qd, qdd])
+                wp = es.assign_vector("WP", j, wp)
             vsp = parent.vp
             if geo.has_offset and (any(parent.w) or any(parent.wp)):
                 U = self._ensure_U(i)
@@ -180,6 +265,64 @@ class NewtonEuler:
                 vp = vp + sympy.Matrix([0, 0, qdd])
             vp = es.assign_vector("VP", j, vp)
             self.state[j] = LinkState(w=w, wp=wp, vp=vp, wi=wi)
+
+    def _summed_rotation(self, k: int):
+        """The data of the angle-sum shortcut for ``kωk``, ``kω̇k``, or None.
+
+        When joints j = a(k) and k are revolute and parallel (``γk = αk = 0``), ``kRj jRi =
+        Rot(z,−(θj+θk)) Rot(x,−αj) Rot(z,−γj)`` with i = a(j) (guide eq. 1.3; angle sums
+        as in the fast geometric model, §2.2.3).  Then, with ``v = Rot(x,−αj) Rot(z,−γj) iωi``::
+
+            kωi = Rot(z,−(θj+θk)) v + q̇j zk,
+            kω̇k = Rot(z,−(θj+θk)) (Rot(x,−αj) Rot(z,−γj) iω̇i) + (q̈j + q̈k) zk
+                  + (q̇j + q̇k) kωi × zk          (eqs. 4.1–4.3 applied twice)
+
+        which is cheaper than rotating ``jωj``, ``jω̇j`` by θk when ``v`` and its ω̇
+        counterpart have one non-zero component in the plane (a vertical first joint followed
+        by two parallel ones: two sums fewer, the ``C(j+k)``, ``S(j+k)`` products included).
+        """
+        robot = self.robot
+        frame = robot.frame(k)
+        j = frame.ant
+        if j == 0 or frame.sigma != 0 or frame.gamma != 0 or frame.alpha != 0:
+            return None
+        if robot.frame(j).sigma != 0:
+            return None
+        geo_k, geo_j = self.geometry[k], self.geometry[j]
+        if len(geo_k.rotations) != 1 or not geo_j.rotations or geo_j.rotations[-1][0] != "z":
+            return None
+        grand = self.state[robot.frame(j).ant]
+        steps = [(axis, c, -s) for axis, c, s in geo_j.rotations[:-1]]
+        v_w, v_wp = sympy.Matrix(grand.w), sympy.Matrix(grand.wp)
+        for axis, c, s in steps:
+            rot = _rz if axis == "z" else _rx
+            v_w, v_wp = rot(v_w, c, s), rot(v_wp, c, s)
+        for v, least in ((v_w, 1), (v_wp, 0)):
+            plane = [e for e in v[:2] if e != 0]
+            if not least <= len(plane) <= 1 or any(count_ops(e).total for e in plane):
+                return None
+        return v_w, v_wp
+
+    def _parallel_velocities(self, k: int, v_w: sympy.Matrix, v_wp: sympy.Matrix,
+                             ) -> tuple[sympy.Matrix, sympy.Matrix, sympy.Matrix]:
+        """``kωi``, ``kωk`` (named) and ``kω̇k`` less ``q̈k zk`` by the angle-sum shortcut."""
+        es, robot = self.es, self.robot
+        j = robot.frame(k).ant
+        _, cj, sj = self.geometry[j].rotations[-1]
+        _, ck, sk = self.geometry[k].rotations[0]
+        c = es.assign(es.name("C", j, k), cj * ck - sj * sk)
+        s = es.assign(es.name("S", j, k), sj * ck + cj * sk)
+        self._summed[k] = (c, s)
+        parent = self.state[j]
+        w = _rz(v_w, c, -s)
+        wi = es.assign_vector("WI", k, sympy.Matrix([w[0], w[1], parent.w[2]]))
+        w = es.assign_vector("W", k, wi + sympy.Matrix([0, 0, robot.joint(k).QP]))
+        # q̇j + q̇k: this is W3k itself when jωi has no z component (reused by name)
+        qsum = es.assign(es.name("QPS", k), robot.joint(j).QP + robot.joint(k).QP)
+        wp = _rz(v_wp, c, -s)
+        # along zk = zj: the named ω̇ of j (which holds q̈j)
+        wp = sympy.Matrix([wp[0] + qsum * wi[1], wp[1] - qsum * wi[0], parent.wp[2]])
+        return wi, w, wp
 
     def folded(self, j: int) -> bool:
         """Is the mass term of link j carried by its antecedent?
@@ -244,19 +387,54 @@ class NewtonEuler:
             if self.wrench:
                 f = f + link.external_force
                 n = n + link.external_moment
+            frame = robot.frame(j)
+            pending = sympy.zeros(3, 1)  # Rot(z,θj+θk) knk in the plane, for parallel k
             for k in tree_children(robot, j):
                 f = f + fdi[k]
-                n = n + ndi[k] + cross(self.geometry[k].P, fdi[k])
+                n = n + cross(self.geometry[k].P, fdi[k])
+                if k in self._summed and frame.ant != 0:
+                    c, s = self._summed[k]
+                    nk = self.N[k]
+                    n = n + sympy.Matrix([0, 0, nk[2]])
+                    pending = pending + sympy.Matrix([c * nk[0] - s * nk[1],
+                                                      s * nk[0] + c * nk[1], 0])
+                else:
+                    n = n + self._child_moment(k, ndi)
             self.E[j] = f = es.assign_vector("E", j, f)
             self.N[j] = n = es.assign_vector("N", j, n)
-            frame = robot.frame(j)
             if frame.sigma != 2:
                 torques[j] = self.joint_torque(j, f, n)
             if frame.ant != 0:
                 geo = self.geometry[j]
                 fdi[j] = es.assign_vector("FDI", j, geo.to_parent(f, "FDI"))
-                ndi[j] = es.assign_vector("NDI", j, geo.to_parent(n, "NDI"))
+                if any(pending):
+                    ndi[j] = es.assign_vector("NDI", j, self._moment_to_parent(j, n, pending))
         return torques
+
+    def _child_moment(self, k: int, ndi: dict[int, sympy.Matrix]) -> sympy.Matrix:
+        """``a(k)Rk knk``, formed when the antecedent first needs it."""
+        if k not in ndi:
+            ndi[k] = self.es.assign_vector("NDI", k, self.geometry[k].to_parent(self.N[k],
+                                                                                 "NDI"))
+        return ndi[k]
+
+    def _moment_to_parent(self, j: int, n: sympy.Matrix, pending: sympy.Matrix,
+                          ) -> sympy.Matrix:
+        """``a(j)Rj jnj`` when the plane part of parallel children's moments is ``pending``.
+
+        ``jnj`` then lacks ``Rot(z,θk) knk`` in the plane: the first rotation, by θj, is
+        applied to it with the summed angle, ``Rot(z,θj) Rot(z,θk) = Rot(z,θj+θk)``; the
+        same products and sums as rotating twice, but the plane part of ``jnj`` that only
+        one row of ``a(j)Rj`` needs is no longer formed in full.
+        """
+        es = self.es
+        steps = list(reversed(self.geometry[j].rotations))
+        _, c, s = steps[0]
+        v = sympy.Matrix([c * n[0] - s * n[1], s * n[0] + c * n[1], n[2]]) + pending
+        for idx, (axis, c, s) in enumerate(steps[1:]):
+            v = es.assign_vector(f"NDI{'abc'[idx]}", j, v)
+            v = (_rz if axis == "z" else _rx)(v, c, s)
+        return v
 
     def joint_torque(self, j: int, f: sympy.Matrix, n: sympy.Matrix) -> sympy.Expr:
         """Eq. (4.10): projection on the joint axis plus friction and rotor inertia."""
