@@ -20,14 +20,17 @@ import argparse
 import shutil
 import string
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
-import sympy
 
 import symoro as sm
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_geometry import chain  # noqa: E402  (the same n-link chains)
 
 ANCHORS = {"OpenSYMORO RX-90 IDM": (349, 306), "SymPyBotics PUMA IDM": (374, 343)}
 TARGET = (330, 290)
@@ -39,18 +42,6 @@ def rx90_tip_wrench() -> sm.Robot:
     for j in range(1, 6):
         robot = robot.replace_link(j, FX=0, FY=0, FZ=0, CX=0, CY=0, CZ=0)
     return robot
-
-
-def chain(n: int) -> sm.Robot:
-    """An n-link chain, twists 0, π/2, −π/2 in turn, symbolic lengths (as bench_geometry)."""
-    alphas = [0 if j % 3 == 0 else (sympy.pi / 2 if j % 3 == 1 else -sympy.pi / 2)
-              for j in range(n)]
-    wide = n >= 10
-    d = [sympy.Symbol(f"D{'_' if wide else ''}{j + 1}", real=True) if j % 2 else 0
-         for j in range(n)]
-    r = [sympy.Symbol(f"RL{'_' if wide else ''}{j + 1}", real=True) if j % 2 == 0 and j else 0
-         for j in range(n)]
-    return sm.Robot.serial(n, name=f"chain{n}", alpha=alphas, d=d, r=r)
 
 
 def timed(builder, robot, repeat: int = 1) -> tuple[float, sm.Model]:
