@@ -16,7 +16,7 @@ import sympy
 
 from symoro.robot import Robot
 
-__all__ = ["RandomRobot", "random_robot", "pinocchio_model", "random_state", "rot_z", "rot_x",
+__all__ = ["RandomRobot", "random_robot", "random_robots", "pinocchio_model", "random_state", "rot_z", "rot_x",
            "trans", "mdh_matrix"]
 
 
@@ -113,6 +113,16 @@ def random_robot(rng: np.random.Generator, n: int, *, tree: bool = False,
     G = [sympy.Float(float(g)) for g in rng.uniform(-10, 10, 3)]
     return Robot.from_table(name, ant=ant, sigma=sigma, gamma=gamma, b=b, alpha=alpha, d=d,
                             theta=theta, r=r, dynamics=dyn, G=G)
+
+
+def random_robots(seed: int, count: int):
+    """``count`` kinematic test robots: 1 to 7 frames, trees every other one, fixed frames every
+    fifth; yields ``(rng, robot)`` so that states drawn next stay reproducible."""
+    rng = np.random.default_rng(seed)
+    for k in range(count):
+        n = int(rng.integers(1, 8))
+        yield rng, random_robot(rng, n, tree=k % 2 == 1, fixed_frames=k % 5 == 4,
+                                dynamics=False, name=f"r{k}")
 
 
 def random_state(rng: np.random.Generator, robot: Robot) -> dict[str, float]:

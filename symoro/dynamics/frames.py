@@ -39,7 +39,7 @@ from symoro.geometry.transforms import new_system
 from symoro.robot import Robot
 
 __all__ = ["FrameGeometry", "link_system", "tree_links", "tree_children", "moving_links",
-           "robot_symbol_names", "cross", "check_fixed_base"]
+           "cross", "check_fixed_base"]
 
 Vector = sympy.Matrix
 
@@ -51,11 +51,6 @@ def cross(a: sympy.Matrix, b: sympy.Matrix) -> sympy.Matrix:
                          a[0] * b[1] - a[1] * b[0]])
 
 
-def robot_symbol_names(robot: Robot) -> set[str]:
-    """Every symbol name a robot's description uses: see :meth:`Robot.symbol_names`."""
-    return robot.symbol_names()
-
-
 def link_system(robot: Robot, outputs: tuple[str, ...] = ()) -> EquationSystem:
     """An equation system knowing the joint variables, with the robot's names reserved.
 
@@ -63,7 +58,7 @@ def link_system(robot: Robot, outputs: tuple[str, ...] = ()) -> EquationSystem:
     inverse dynamic model, ``QDPj`` in the direct one): they stay free.
     """
     es = new_system(robot)
-    es.reserve(robot_symbol_names(robot) - set(outputs))
+    es.reserve(robot.symbol_names() - set(outputs))
     return es
 
 

@@ -77,7 +77,6 @@ import sympy
 from symoro.core.equations import EquationSystem
 from symoro.core.model import Model
 from symoro.core.ops import count_ops
-from symoro.geometry.loops import reserved_names
 from symoro.geometry.transforms import elementary_ops, fast_dgm, new_system
 from symoro.robot import Robot
 
@@ -943,7 +942,7 @@ def _default_use(robot: Robot, variables: list[_Var], use: str | None) -> str:
 def _instantiate(robot: Robot, steps: list[_Step], variables: list[_Var],
                  registry: _Registry) -> tuple[EquationSystem, sympy.Matrix]:
     es = new_system(robot)
-    es.reserve(reserved_names(robot) | {name for row in POSE_NAMES for name in row})
+    es.reserve(robot.symbol_names() | {name for row in POSE_NAMES for name in row})
 
     def resolve(expr: sympy.Expr, subs: dict, cache: dict) -> sympy.Expr:
         """Placeholders of the Uj matrices named in this branch, C/S of solved joints."""
@@ -1049,7 +1048,7 @@ def igm(robot: Robot, method: str = "paul", n: int | None = None, *,
     frames, variables = _chain(robot, n)
     if not variables:
         raise IGMError(f"{robot.name}: no joint between the base and frame {n}")
-    taken = reserved_names(robot) & {name for row in POSE_NAMES for name in row}
+    taken = robot.symbol_names() & {name for row in POSE_NAMES for name in row}
     if taken:
         raise ValueError(f"{robot.name}: parameter name(s) {', '.join(sorted(taken))} are "
                          "the pose inputs of the IGM; rename them")

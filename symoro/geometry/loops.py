@@ -181,11 +181,6 @@ def solve_loops(robot: Robot, active_values: Mapping[str, float],
 
 # -- closed form for planar loops ---------------------------------------------------------
 
-def reserved_names(robot: Robot) -> set[str]:
-    """Names of every symbol of the robot description (intermediate variables avoid them)."""
-    return robot.symbol_names()
-
-
 def _cycle_ops(robot: Robot, k: int, kb: int) -> list[tuple[str, sympy.Expr]]:
     """The elementary transforms whose product is ``k+BTk`` (= I4 when the loop is closed)."""
     up, down = robot.path(kb, k)
@@ -427,7 +422,7 @@ def loop_solution(robot: Robot, branch: int | Sequence[int] = 1, *,
     branches = _branches(robot, branch)
     unknown_all = {robot.frame(j).q: j for j in unknown_joints(robot)}
     es = new_system(robot)
-    es.reserve(reserved_names(robot) - {q.name for q in unknown_all})
+    es.reserve(robot.symbol_names() - {q.name for q in unknown_all})
     solved: dict[sympy.Symbol, sympy.Expr] = {}
     pending = list(enumerate(robot.loops))
     while pending:

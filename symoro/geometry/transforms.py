@@ -25,13 +25,15 @@ from __future__ import annotations
 
 from typing import Iterator, Sequence
 
+import numpy as np
 import sympy
 
 from symoro.core.equations import EquationSystem
 from symoro.core.model import Model
 from symoro.robot import Frame, Robot
 
-__all__ = ["transform", "dgm", "fast_dgm", "elementary_ops", "frame_matrix", "new_system"]
+__all__ = ["transform", "dgm", "fast_dgm", "elementary_ops", "frame_matrix", "mdh_matrix",
+           "new_system"]
 
 WORLD = -1
 
@@ -167,6 +169,27 @@ def frame_matrix(robot: Robot, j: int) -> sympy.Matrix:
     es = EquationSystem()
     T = _compose(robot, es, robot.frame(j).ant, j, customise=False)
     return T.xreplace({s: rhs for s, rhs in es.equations})
+
+
+def mdh_matrix(gamma: float, b: float, alpha: float, d: float, theta: float,
+               r: float) -> np.ndarray:
+    """``Rot(z,γ) Trans(z,b) Rot(x,α) Trans(x,d) Rot(z,θ) Trans(z,r)`` for numbers (eq. 1.3).
+
+    >>> mdh_matrix(0, 0, 0, 1.0, 0, 2.0)[:3, 3]
+    array([1., 0., 2.])
+    """
+    def rot_z(a: float) -> np.ndarray:
+        c, s = np.cos(a), np.sin(a)
+        return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+    def trans(x: float = 0.0, z: float = 0.0) -> np.ndarray:
+        T = np.eye(4)
+        T[0, 3], T[2, 3] = x, z
+        return T
+
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    rot_x = np.array([[1.0, 0, 0, 0], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1]])
+    return rot_z(gamma) @ trans(z=b) @ rot_x @ trans(x=d) @ rot_z(theta) @ trans(z=r)
 
 
 def transform(robot: Robot, i: int, j: int) -> Model:

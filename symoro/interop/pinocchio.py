@@ -29,26 +29,10 @@ from typing import Any, Mapping
 import numpy as np
 import sympy
 
+from symoro.geometry.transforms import mdh_matrix
 from symoro.robot import Robot
 
-__all__ = ["PinocchioTwin", "to_pinocchio", "mdh_matrix"]
-
-
-def mdh_matrix(gamma: float, b: float, alpha: float, d: float, theta: float,
-               r: float) -> np.ndarray:
-    """``Rot(z,γ) Trans(z,b) Rot(x,α) Trans(x,d) Rot(z,θ) Trans(z,r)`` as a 4×4 array."""
-    def rot_z(a: float) -> np.ndarray:
-        c, s = np.cos(a), np.sin(a)
-        return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
-
-    def trans(x: float = 0.0, z: float = 0.0) -> np.ndarray:
-        T = np.eye(4)
-        T[0, 3], T[2, 3] = x, z
-        return T
-
-    ca, sa = np.cos(alpha), np.sin(alpha)
-    rot_x = np.array([[1.0, 0, 0, 0], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1]])
-    return rot_z(gamma) @ trans(z=b) @ rot_x @ trans(x=d) @ rot_z(theta) @ trans(z=r)
+__all__ = ["PinocchioTwin", "to_pinocchio"]
 
 
 @dataclass(frozen=True)

@@ -64,6 +64,7 @@ import ipywidgets as widgets
 import numpy as np
 import sympy
 
+from symoro.geometry.transforms import mdh_matrix
 from symoro.robot import Robot
 
 __all__ = ["RobotViewer", "MeshcatServer", "ViewerError", "LoopSolver", "FrameKinematics",
@@ -94,28 +95,6 @@ def _float(expr: object, values: Mapping[str, float], where: str) -> float:
             raise ViewerError(f"{where}: no numeric value for {', '.join(missing)} "
                               f"(pass values={{...}}, e.g. symoro.robots.values(name))")
     return float(expr)
-
-
-def _mdh(gamma: float, b: float, alpha: float, d: float, theta: float, r: float) -> np.ndarray:
-    """``Rot(z,γ)Trans(z,b)Rot(x,α)Trans(x,d)Rot(z,θ)Trans(z,r)`` (guide eq. 1.3)."""
-    cg, sg, ca, sa, ct, st = (math.cos(gamma), math.sin(gamma), math.cos(alpha),
-                              math.sin(alpha), math.cos(theta), math.sin(theta))
-
-    def rz(c: float, s: float) -> np.ndarray:
-        return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
-
-    def tz(v: float) -> np.ndarray:
-        T = np.eye(4)
-        T[2, 3] = v
-        return T
-
-    def tx(v: float) -> np.ndarray:
-        T = np.eye(4)
-        T[0, 3] = v
-        return T
-
-    rx = np.array([[1, 0, 0, 0], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1.0]])
-    return rz(cg, sg) @ tz(b) @ rx @ tx(d) @ rz(ct, st) @ tz(r)
 
 
 class FrameKinematics:
@@ -729,7 +708,7 @@ class RobotViewer:
             a = np.zeros(3)
             b_end = np.array([0.0, 0.0, p["b"]])
             d_end = b_end + p["d"] * np.array([math.cos(p["gamma"]), math.sin(p["gamma"]), 0])
-            T = _mdh(p["gamma"], p["b"], p["alpha"], p["d"], p["theta"], p["r"])
+            T = mdh_matrix(p["gamma"], p["b"], p["alpha"], p["d"], p["theta"], p["r"])
             out[frame.j] = {"params": p, "points": [a, b_end, d_end, T[:3, 3]],
                             "prismatic": frame.sigma == 1}
         return out

@@ -6,17 +6,14 @@ import pytest
 import sympy
 
 import symoro as sm
-from mdh_reference import pin_configuration, pinocchio_model, random_robot, random_state
+from mdh_reference import (pin_configuration, pinocchio_model, random_robot, random_robots,
+                           random_state)
 
 N_ROBOTS = 50
 
 
 def _robots(seed: int):
-    rng = np.random.default_rng(seed)
-    for k in range(N_ROBOTS):
-        n = int(rng.integers(1, 8))
-        yield rng, random_robot(rng, n, tree=k % 2 == 1, fixed_frames=k % 5 == 4,
-                                dynamics=False, name=f"r{k}")
+    return random_robots(seed, N_ROBOTS)
 
 
 def test_transform_equals_pinocchio_forward_kinematics():

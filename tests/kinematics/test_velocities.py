@@ -5,17 +5,14 @@ import pinocchio as pin
 import sympy
 
 import symoro as sm
-from mdh_reference import pin_configuration, pinocchio_model, random_robot, random_state
+from mdh_reference import (pin_configuration, pinocchio_model, random_robot, random_robots,
+                           random_state)
 
 N_ROBOTS = 30
 
 
 def _robots(seed: int, count: int = N_ROBOTS):
-    rng = np.random.default_rng(seed)
-    for k in range(count):
-        n = int(rng.integers(1, 8))
-        yield rng, random_robot(rng, n, tree=k % 2 == 1, fixed_frames=k % 5 == 4,
-                                dynamics=False, name=f"r{k}")
+    return random_robots(seed, count)
 
 
 def _motions(robot, values, *, accelerations=True, base=None):
