@@ -117,7 +117,7 @@ class UrdfInertial:
 
 @dataclass(frozen=True, eq=False)  # holds arrays: compared by identity
 class UrdfVisual:
-    """``<visual>``: one geometry placed in the link frame.
+    """``<visual>`` (or ``<collision>``): one geometry placed in the link frame.
 
     ``kind`` is ``"mesh"`` (``filename``, ``scale``), ``"box"`` (``size``: 3 sides),
     ``"cylinder"`` (``size``: radius, length, along z) or ``"sphere"`` (``size``: radius).
@@ -138,6 +138,8 @@ class UrdfLink:
     inertial: UrdfInertial | None = None
     visuals: tuple[UrdfVisual, ...] = ()
     line: int | None = None
+    #: the ``<collision>`` geometries, read like the visuals (often lighter meshes)
+    collisions: tuple[UrdfVisual, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -462,10 +464,11 @@ class _Reader:
         return UrdfVisual(shape.tag, origin, size=size, rgba=rgba, line=line)
 
     def link(self, element: ET.Element) -> UrdfLink:
-        visuals = tuple(v for v in (self.visual(e, element) for e in element.findall("visual"))
-                        if v is not None)
+        visuals, collisions = (
+            tuple(v for v in (self.visual(e, element) for e in element.findall(tag))
+                  if v is not None) for tag in ("visual", "collision"))
         return UrdfLink(name=self.name(element), inertial=self.inertial(element),
-                        visuals=visuals, line=self.lines.get(element))
+                        visuals=visuals, line=self.lines.get(element), collisions=collisions)
 
     def joint(self, element: ET.Element) -> UrdfJoint:
         name = self.name(element)

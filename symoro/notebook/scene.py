@@ -58,6 +58,7 @@ import umsgpack
 from symoro.core.frames import mdh_matrix
 from symoro.io.urdf import UrdfError, UrdfVisual, resolve_mesh
 from symoro.io.urdf_mdh import UrdfMapping, UrdfWarning
+from symoro.notebook.stl import StlError, stl_triangles, stl_with_normals
 from symoro.numeric.kinematics import FrameKinematics
 from symoro.numeric.values import MissingValueError, number
 from symoro.robot import Robot
@@ -276,8 +277,9 @@ class FrameVisual:
 
 
 def urdf_visuals(mapping: UrdfMapping,
-                 package_dirs: Mapping[str, str | Path] | None = None) -> list[FrameVisual]:
-    """The visual geometry of a URDF robot, each piece placed in its MDH frame.
+                 package_dirs: Mapping[str, str | Path] | None = None, *,
+                 geometry: str = "visual") -> list[FrameVisual]:
+    """The visual (or collision) geometry of a URDF robot, each piece placed in its MDH frame.
 
     A mesh that cannot be read (a package not found, a file outside the robot's folders, a
     type meshcat does not draw…) is left out with a :class:`~symoro.io.urdf_mdh.UrdfWarning`
@@ -289,7 +291,11 @@ def urdf_visuals(mapping: UrdfMapping,
         From :func:`symoro.io.urdf_mdh.read_urdf` (it keeps the URDF document).
     package_dirs : mapping, optional
         ``package://NAME`` -> folder, as :func:`symoro.io.urdf.resolve_mesh` takes it.
+    geometry : {"visual", "collision"}
+        The links' ``<visual>`` elements, or their ``<collision>`` ones.
     """
+    if geometry not in ("visual", "collision"):
+        raise ValueError(f"geometry must be 'visual' or 'collision', not {geometry!r}")
     document = mapping.document
     if document is None:
         return []
@@ -298,7 +304,7 @@ def urdf_visuals(mapping: UrdfMapping,
         placement = mapping.links.get(name)
         if placement is None:
             continue
-        for k, visual in enumerate(link.visuals):
+        for k, visual in enumerate(link.visuals if geometry == "visual" else link.collisions):
             file = None
             if visual.kind == "mesh":
                 try:
@@ -313,8 +319,9 @@ def urdf_visuals(mapping: UrdfMapping,
     return out
 
 
-_MESH_READERS = {".stl": g.StlMeshGeometry, ".dae": g.DaeMeshGeometry,
-                 ".obj": g.ObjMeshGeometry}
+_MESH_READERS = {".stl": lambda path: g.StlMeshGeometry.from_stream(
+                     io.BytesIO(stl_with_normals(path))),  # zero normals would draw black
+                 ".dae": g.DaeMeshGeometry.from_file, ".obj": g.ObjMeshGeometry.from_file}
 
 
 def _visual_geometry(item: FrameVisual) -> tuple[Any, np.ndarray]:
@@ -322,7 +329,7 @@ def _visual_geometry(item: FrameVisual) -> tuple[Any, np.ndarray]:
     visual, shape = item.visual, np.eye(4)
     if visual.kind == "mesh":
         assert item.file is not None
-        geometry = _MESH_READERS[item.file.suffix.lower()].from_file(str(item.file))
+        geometry = _MESH_READERS[item.file.suffix.lower()](str(item.file))
         shape = np.diag([*visual.scale, 1.0])
     elif visual.kind == "box":
         geometry = g.Box(list(visual.size))
@@ -611,6 +618,8 @@ class RobotScene:
             if np.linalg.norm(b - a) > 1e-9 and abs(a[2] - centre[2]) <= radius:
                 _segment(ax, a, b, 0x9A9A9A, 0.6)
         _triad(ax, np.eye(4), 0.7 * s)
+        if self.meshes:
+            self._plot_meshes(ax, T)
         Z = self.kinematics.Z
         if np.linalg.norm(Z[:3, 3]) > 1e-9:
             _segment(ax, np.zeros(3), Z[:3, 3], BASE_COLOR, 2.5, alpha=0.5)
@@ -634,6 +643,47 @@ class RobotScene:
                 _segment(ax, _point(M, [0, 0, -half]), _point(M, [0, 0, half]), color,
                          8 if frame.sigma == 0 else 6)
             _triad(ax, M, (0.7 if frame.j > self.robot.nj else 1.0) * s)
+
+    def _plot_meshes(self, ax: Any, T: Mapping[str, np.ndarray]) -> None:
+        """The STL meshes of the URDF visuals, shaded by their facing of the camera.
+
+        Other mesh formats are drawn by meshcat only (:mod:`symoro.notebook.stl`); a mesh
+        that cannot be read is left out of the picture with a warning naming it.
+        """
+        # why: imported here, like the rest of matplotlib, only when a picture is drawn
+        from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+        pieces, colours = [], []
+        x, height, minus_y = _CAMERA  # light from the camera: faces seen edge-on are darker
+        light = np.array([x, -minus_y, height]) / math.hypot(x, minus_y, height)
+        for item in self.visuals:
+            if item.visual.kind != "mesh" or item.file is None \
+                    or item.file.suffix.lower() != ".stl":
+                continue
+            try:
+                triangles = stl_triangles(item.file)
+            except (StlError, OSError) as error:
+                warnings.warn(f"{item.name} left out of the picture: {error}", UrdfWarning,
+                              stacklevel=3)
+                continue
+            M = T[f"frames/{item.frame}"] @ item.placement @ np.diag([*item.visual.scale, 1.0])
+            world = triangles @ M[:3, :3].T + M[:3, 3]
+            normals = np.cross(world[:, 1] - world[:, 0], world[:, 2] - world[:, 0])
+            length = np.linalg.norm(normals, axis=1)
+            keep = length > 0
+            world, normals = world[keep], normals[keep] / length[keep, None]
+            rgba = item.visual.rgba
+            colour = (np.array([(MESH_COLOR >> k & 0xFF) / 255 for k in (16, 8, 0)])
+                      if rgba is None else np.array(rgba[:3]))
+            shade = 0.45 + 0.55 * np.abs(normals @ light)
+            alpha = MESH_OPACITY * (1.0 if rgba is None else rgba[3])
+            pieces.append(world)
+            colours.append(np.column_stack([shade[:, None] * colour,
+                                            np.full(len(world), alpha)]))
+        if pieces:
+            ax.add_collection3d(Poly3DCollection(np.concatenate(pieces),
+                                                 facecolors=np.concatenate(colours),
+                                                 edgecolors="none"))
 
     def static_html(self) -> str:
         """The scene as a self-contained HTML page (no server needed)."""

@@ -183,6 +183,10 @@ class RobotViewer:
         "meshes" beside the sliders (:meth:`mesh_toggle`, :attr:`meshes`).
     meshes : bool
         Show the meshes at first (``True``) or the frames only.
+    geometry : {"visual", "collision"}
+        Which of the URDF's geometries to draw: the ``<visual>`` ones (default), or the
+        ``<collision>`` ones, often much lighter meshes (STL) — a static page
+        (:meth:`render_static`) then stays small, and its picture shows them too.
     package_dirs : mapping, optional
         ``package://NAME`` -> folder, for the meshes (:func:`symoro.io.urdf.resolve_mesh`).
 
@@ -200,14 +204,15 @@ class RobotViewer:
     def __init__(self, robot: Robot, values: Mapping[str | sympy.Symbol, float] | None = None,
                  *, q: Mapping[str, float] | None = None, scale: float | None = None,
                  default_length: float | None = None, urdf: UrdfMapping | None = None,
-                 meshes: bool = True,
+                 meshes: bool = True, geometry: str = "visual",
                  package_dirs: Mapping[str, str] | None = None) -> None:
         if values is None and urdf is not None:
             values = urdf.values
         self.values = {k: float(v) for k, v in names_to_values(values).items()}
         self.default_length = default_length
         # the visuals belong to the URDF's robot: another robot (set_robot) is drawn without
-        self._visuals = urdf_visuals(urdf, package_dirs) if urdf is not None else []
+        self._visuals = (urdf_visuals(urdf, package_dirs, geometry=geometry)
+                         if urdf is not None else [])
         self._visual_robot = robot if urdf is not None else None
         self._meshes = bool(meshes)
         self._mesh_toggle: Any = None

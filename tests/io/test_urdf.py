@@ -559,3 +559,14 @@ def test_visuals_are_read():
     assert mesh.kind == "mesh" and mesh.filename == "package://p/m.dae"
     assert mesh.scale == (0.001, 0.001, 0.001)
     assert cylinder.size == (0.1, 0.5)
+
+
+def test_collisions_are_read_apart_from_the_visuals():
+    text = ('<robot name="c"><link name="a"><visual><geometry><box size="1 2 3"/></geometry>'
+            '</visual><collision><origin xyz="0 0.2 0"/><geometry>'
+            '<mesh filename="package://p/m.stl"/></geometry></collision></link></robot>')
+    link = parse_urdf(text).links["a"]
+    assert [v.kind for v in link.visuals] == ["box"]
+    (collision,) = link.collisions
+    assert collision.kind == "mesh" and collision.filename == "package://p/m.stl"
+    assert collision.origin[1, 3] == 0.2

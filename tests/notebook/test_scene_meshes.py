@@ -195,3 +195,70 @@ def test_a_mesh_that_cannot_be_read_is_left_out_with_a_warning(urdf_file):
     paths = viewer.scene_paths()
     assert not [p for p in paths if "fore.0" in p]
     assert [p for p in paths if p.endswith("/visual/tool.0")]
+
+
+# -- the <collision> geometry, and the meshes in the PNG picture -------------------------------
+def _with_collision(urdf_file):
+    """The URDF of the fixture with a <collision> on the forearm: the cube, unscaled."""
+    text = urdf_file.read_text().replace(
+        '</visual>\n  </link>\n  <link name="tool">',
+        '</visual>\n    <collision><geometry><mesh filename="meshes/cube.stl"/></geometry>'
+        '</collision>\n  </link>\n  <link name="tool">')
+    assert "<collision>" in text
+    urdf_file.write_text(text)
+    return read_urdf(urdf_file)
+
+
+def test_the_collision_geometry_is_drawn_instead_of_the_visuals(urdf_file):
+    mapping = _with_collision(urdf_file)
+    viewer = RobotViewer(mapping.robot, urdf=mapping, geometry="collision")
+    fore = mapping.links["fore"].frame
+    assert [p for p in viewer.scene_paths() if "/visual/" in p] == [
+        f"{ROOT}/frames/{fore}/visual/fore.0"]  # only the forearm has a collision
+    # no visual origin and no scale: the placement is the link's offset alone
+    local = _matrix(_node(viewer, f"frames/{fore}/visual/fore.0")["transform"])
+    assert np.allclose(local, mapping.links["fore"].offset, atol=1e-12)
+    with pytest.raises(ValueError, match="'visual' or 'collision'"):
+        urdf_visuals(mapping, geometry="collisions")
+
+
+def test_the_picture_draws_the_stl_meshes_where_the_scene_has_them(urdf_file, monkeypatch):
+    import mpl_toolkits.mplot3d.art3d as art3d
+
+    drawn = []
+
+    class Recorder(art3d.Poly3DCollection):
+        def __init__(self, verts, *args, **kwargs):
+            drawn.append(np.array(verts))
+            super().__init__(verts, *args, **kwargs)
+
+    monkeypatch.setattr(art3d, "Poly3DCollection", Recorder)
+    mapping = _with_collision(urdf_file)
+    q1, q2 = 0.7, -1.1
+    names = {"shoulder": q1, "elbow": q2}
+    q = {mapping.robot.frame(mapping.joints[k]).q.name: v for k, v in names.items()}
+    viewer = RobotViewer(mapping.robot, urdf=mapping, geometry="collision", q=q)
+    with_meshes = viewer.snapshot_png()
+    (triangles,) = drawn
+    # the cube's 12 triangles at the forearm's URDF pose (the scene's world is the URDF's:
+    # Z of the robot is the identity here), computed from the URDF alone
+    cube = [np.array([float(x) for x in line.split()[1:]])
+            for line in _cube_stl().splitlines() if line.strip().startswith("vertex")]
+    pose = _urdf_pose(q1, q2)
+    expected = (np.array(cube) @ pose[:3, :3].T + pose[:3, 3]).reshape(12, 3, 3)
+    assert triangles.shape == (12, 3, 3)
+    assert np.allclose(triangles, expected, atol=1e-6)  # float32 in a binary STL: here ASCII
+    viewer.meshes = False
+    assert viewer.snapshot_png() != with_meshes
+    assert len(drawn) == 1  # frames only: no mesh drawn
+
+
+def test_the_picture_leaves_out_other_formats(urdf_file, monkeypatch):
+    # the visuals' STL renamed .obj: meshcat draws it, the picture does not
+    meshes = urdf_file.parent / "meshes"
+    (meshes / "cube.stl").rename(meshes / "cube.obj")
+    urdf_file.write_text(urdf_file.read_text().replace("cube.stl", "cube.obj"))
+    mapping = read_urdf(urdf_file)
+    on = RobotViewer(mapping.robot, urdf=mapping).snapshot_png()
+    off = RobotViewer(mapping.robot, urdf=mapping, meshes=False).snapshot_png()
+    assert on == off
