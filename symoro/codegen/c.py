@@ -15,7 +15,15 @@ Where the model computes both the sine and the cosine of one angle (``S1 = sin(t
 ``C1 = cos(th1)``), the two come from one call, ``symoro_sincos(th1, &S1, &C1)``: a
 ``static inline`` function of the file that calls the C library's ``sincos`` when it is
 declared (glibc with ``_GNU_SOURCE``) and ``sin`` then ``cos`` otherwise, so the file stays
-portable C99.  Either way the values are the library's ``sin`` and ``cos``.
+portable C99 and its values are the library's, like those of ``evaluate`` and of the NumPy
+backend.  Compiled with ``-DSYMORO_SERIES_TRIG``, it computes them itself for |x| < 10⁵:
+x reduced to t = x − k π/2 (|t| ≤ π/4, π/2 in two parts, Cody–Waite), then the Taylor
+series of sin t and cos t (truncated below 10⁻¹⁷), about 1 ulp from the exact values, the
+same bits on every platform (plain IEEE operations; ``-std=c99`` keeps GCC from contracting
+them into fused multiply-adds) and at about half the cost of glibc's ``sincos``, where the
+generated code spends much of its time.  A 1-ulp difference in a sine is amplified by the
+model's conditioning: the RX-90's direct dynamic model then differs from ``evaluate`` by
+a few 10⁻¹² relative at some states, which is why the library's functions stay the default.
 
 The code compiles cleanly with ``gcc -std=c99 -Wall -Wextra -Werror``: inputs no equation
 reads are not copied, equations nothing reads are left out (``prune=True``) or marked used
@@ -49,6 +57,7 @@ void trm(const double in[restrict 2], double out[restrict 4])
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Sequence
 
 import sympy
@@ -74,20 +83,64 @@ from symoro.core.ops import OpCount, count_equations
 if TYPE_CHECKING:
     from symoro.core.model import Model
 
-__all__ = ["print_model", "prototype", "function_name", "output_positions", "SINCOS"]
+__all__ = ["print_model", "prototype", "function_name", "output_positions", "SINCOS",
+           "SINCOS_BOUND"]
 
 # Symbols, not strings: sympy.codegen.ast would parse a string name with sympify
 _IN, _OUT = sympy.Symbol("in"), sympy.Symbol("out")
 #: Integer powers of a symbol up to this exponent are written as products.
 _MAX_PRODUCT_POWER = 8
 _SINCOS_NAME = "symoro_sincos"
+
+
+def _series(first: int, last: int) -> str:
+    """Horner form in ``t2`` of Σ (−1)^(k+1) t2^k / (first + 2k)! up to ``last``: the Taylor
+    coefficients, computed here (1/n! rounded once, by Python's int / int)."""
+    terms = [(-1) ** (k + 1) / math.factorial(n)
+             for k, n in enumerate(range(first, last + 1, 2))]
+    text = repr(terms[-1])
+    for c in reversed(terms[:-1]):
+        text = f"{c!r} + t2 * ({text})"
+    return text
+
+
+# π/2 = _PIO2_HI + _PIO2_LO: HI keeps 33 significant bits, so that k·HI is exact for
+# |k| < 2^20 and x − k·HI has no rounding (Cody and Waite's reduction)
+_HALF_PI = math.pi / 2
+_PIO2_HI = math.ldexp(math.floor(math.ldexp(_HALF_PI, 33 - math.frexp(_HALF_PI)[1])),
+                      math.frexp(_HALF_PI)[1] - 33)
+_PIO2_LO = float((sympy.pi / 2).evalf(60) - sympy.Rational(_PIO2_HI))  # the rest, rounded
+#: Reduction bound of the series sincos: beyond it (and for NaN, ±inf) the C library's.
+SINCOS_BOUND = 1.0e5
 #: The helper behind paired sines and cosines; guarded, so that several generated files can
 #: be pasted into one translation unit.
 SINCOS = f"""#ifndef SYMORO_SINCOS_DEFINED
 #define SYMORO_SINCOS_DEFINED
-/* The sine and the cosine of one angle: one call where the C library has sincos. */
+/* The sine and the cosine of one angle: the C library's (one sincos call where glibc
+ * declares it).  With SYMORO_SERIES_TRIG defined, for |x| < {SINCOS_BOUND:g}: one reduction
+ * x = k pi/2 + t (|t| <= pi/4), then the Taylor series of sin t to t^17 and of cos t to
+ * t^16 (truncated below 1e-17), about 1 ulp from the exact values, the same bits on every
+ * platform and about twice as fast as glibc's sincos. */
 static inline void {_SINCOS_NAME}(double x, double *s, double *c)
 {{
+#ifdef SYMORO_SERIES_TRIG
+   if (fabs(x) < {SINCOS_BOUND!r}) {{
+      const double big = 6755399441055744.0; /* 1.5 * 2^52: x + big - big rounds x */
+      const double k = (x * {2 / math.pi!r} + big) - big;
+      const double t = (x - k * {_PIO2_HI!r}) - k * {_PIO2_LO!r};
+      const double t2 = t * t;
+      const double st = t * (1.0 + t2 * ({_series(3, 17)}));  /* keeps the sign of -0 */
+      const double ct = 1.0 + t2 * ({_series(2, 16)});
+      /* the quadrant q of x picks (±sin t, ±cos t) by indexing, without branches */
+      static const double sign_s[4] = {{1.0, 1.0, -1.0, -1.0}};
+      static const double sign_c[4] = {{1.0, -1.0, -1.0, 1.0}};
+      const int q = (int)((long)k & 3);
+      const double v[2] = {{st, ct}};
+      *s = sign_s[q] * v[q & 1];
+      *c = sign_c[q] * v[(q & 1) ^ 1];
+      return;
+   }}
+#endif
 #if defined(__GNUC__) && defined(_GNU_SOURCE) && defined(__GLIBC__)
    sincos(x, s, c);
 #else

@@ -1,6 +1,7 @@
 """The generated C: one sincos call per angle, folded constants, restrict, same numbers."""
 
 import ctypes
+import math
 import re
 import shutil
 import subprocess
@@ -71,9 +72,10 @@ def test_interface_is_restrict_qualified():
         model.to_c(header=True)
 
 
-@pytest.mark.parametrize("defines", [[], ["-D_GNU_SOURCE"]], ids=["portable", "gnu"])
-def test_both_sincos_branches_give_the_numbers_of_evaluate(tmp_path, defines):
-    """The glibc ``sincos`` and the sin-then-cos fallback: both equal to ``evaluate``."""
+@pytest.mark.parametrize("defines", [[], ["-D_GNU_SOURCE"], ["-DSYMORO_SERIES_TRIG"]],
+                         ids=["portable", "gnu", "series"])
+def test_every_sincos_branch_gives_the_numbers_of_evaluate(tmp_path, defines):
+    """glibc's ``sincos``, sin-then-cos and the series: all equal to ``evaluate``."""
     robot = sm.robots.load("rx90")
     models = [sm.fast_dgm(robot), sm.idm(robot)]
     rng = np.random.default_rng(7)
@@ -83,7 +85,7 @@ def test_both_sincos_branches_give_the_numbers_of_evaluate(tmp_path, defines):
         library = tmp_path / f"lib{model.name}{len(defines)}.so"
         run_gcc([*GCC_FLAGS, *defines, "-shared", "-fPIC", str(source), "-o", str(library),
                  "-lm"])
-        if defines:  # the library really calls sincos
+        if "-D_GNU_SOURCE" in defines:  # the library really calls sincos
             symbols = subprocess.run(["nm", "-D", str(library)], capture_output=True,
                                      text=True).stdout if shutil.which("nm") else "sincos"
             assert "sincos" in symbols
@@ -93,6 +95,55 @@ def test_both_sincos_branches_give_the_numbers_of_evaluate(tmp_path, defines):
             got = _call(library, model, values)
             np.testing.assert_allclose(got, [expected[s.name] for s in model.outputs],
                                        rtol=TOL, atol=TOL)
+
+
+def _sincos_library(tmp_path, defines=()):
+    x = sympy.Symbol("x", real=True)
+    es = EquationSystem()
+    es.output("SX", es.assign("S", sympy.sin(x)))
+    es.output("CX", es.assign("C", sympy.cos(x)))
+    model = es.model("trig", sympy.Matrix([es.outputs]))
+    source = tmp_path / "trig.c"
+    source.write_text(model.to_c(prune=False))
+    assert "symoro_sincos(x, &S, &C);" in source.read_text()
+    library = tmp_path / f"libtrig{len(defines)}.so"
+    run_gcc([*GCC_FLAGS, *defines, "-shared", "-fPIC", str(source), "-o", str(library), "-lm"])
+    function = ctypes.CDLL(str(library)).trig
+    function.restype = None
+
+    def sincos(value):
+        inputs, outputs = (ctypes.c_double * 1)(value), (ctypes.c_double * 2)()
+        function(inputs, outputs)
+        return outputs[0], outputs[1]
+    return sincos
+
+
+def test_the_series_sincos_is_within_an_ulp_or_so_of_the_library(tmp_path):
+    """Quadrant edges, ±0, tiny angles, angles up to the reduction bound and beyond, NaN."""
+    from symoro.codegen.c import SINCOS_BOUND
+
+    sincos = _sincos_library(tmp_path, ["-DSYMORO_SERIES_TRIG"])
+    rng = np.random.default_rng(11)
+    edges = np.pi / 4 * np.arange(-40, 41)
+    points = np.concatenate([
+        edges, np.nextafter(edges, np.inf), np.nextafter(edges, -np.inf), [0.0, -0.0, 1e-300],
+        rng.uniform(-4, 4, 4000), rng.uniform(-200, 200, 2000),
+        rng.uniform(-SINCOS_BOUND, SINCOS_BOUND, 2000), [SINCOS_BOUND, -3e7, 1e300]])
+    got = np.array([sincos(float(v)) for v in points])
+    worst = np.max(np.abs(got - np.column_stack([np.sin(points), np.cos(points)])))
+    assert worst <= 2.5e-16  # one unit in the last place of 1 is 2.2e-16
+    assert np.all(np.abs(got) <= 1.0)
+    assert math.copysign(1.0, sincos(-0.0)[0]) == -1.0 and sincos(0.0) == (0.0, 1.0)
+    assert sincos(1e-300) == (1e-300, 1.0)
+    assert all(math.isnan(v) for v in sincos(float("nan")) + sincos(float("inf")))
+
+
+def test_the_library_trig_by_default_and_the_series_on_request(tmp_path):
+    libm = _sincos_library(tmp_path)
+    series = _sincos_library(tmp_path, ["-DSYMORO_SERIES_TRIG"])
+    points = np.random.default_rng(3).uniform(-4, 4, 500)
+    assert all(libm(float(v)) == (math.sin(v), math.cos(v)) for v in points)
+    assert any(series(float(v)) != libm(float(v)) for v in points)  # really another code
 
 
 def test_pedantic_c99_compiles_cleanly(tmp_path):
