@@ -64,6 +64,8 @@ __all__ = ["CBatchModel", "compile_c", "CompilerNotFoundError", "CompilerError",
 FLAGS = ("-std=c99", "-O2", "-D_GNU_SOURCE", "-fPIC", "-shared")
 _COMPILERS = ("cc", "gcc")
 _LONG = np.dtype(ctypes.c_long)  # the C type of step[]: 32 bits on Windows, 64 elsewhere
+# states per block of the batch loop, and the most doubles its output buffer holds (32 KiB)
+_BLOCK, _BLOCK_VALUES = 32, 4096
 
 
 class CompilerNotFoundError(RuntimeError):
@@ -129,26 +131,34 @@ def _depends(model: "Model") -> list[frozenset[int]]:
 
 
 def _batch_loop(function: str, n_in: int, n_out: int) -> str:
-    # the inputs of step 0 (parameters) are read once; per state only the others are
+    # the inputs of step 0 (parameters) are read once; per state only the others are.  The
+    # outputs of a block of states are kept in y, then written output by output: a model
+    # with many outputs (the 155 of an observation matrix) would otherwise write each state
+    # to as many places n doubles apart, and spend most of its time on those scattered writes
     size_in, size_out = max(n_in, 1), max(n_out, 1)
+    block = min(_BLOCK, max(1, _BLOCK_VALUES // size_out))
     return f"""
 /* n states: input i of state k is in[i][k * step[i]], output j goes to out[j * n + k]. */
 void {function}_batch(long n, const double *const *restrict in, const long *restrict step,
                   double *restrict out)
 {{
-   double x[{size_in}] = {{0.0}}, y[{size_out}];
+   double x[{size_in}] = {{0.0}}, y[{block}][{size_out}];
    long vary[{size_in}], m = 0;
    for (long i = 0; i < {n_in}; ++i) {{
       x[i] = in[i][0];
       if (step[i] != 0)
          vary[m++] = i;
    }}
-   for (long k = 0; k < n; ++k) {{
-      for (long t = 0; t < m; ++t)
-         x[vary[t]] = in[vary[t]][k * step[vary[t]]];
-      {function}(x, y);
+   for (long k0 = 0; k0 < n; k0 += {block}) {{
+      long b = n - k0 < {block} ? n - k0 : {block};
+      for (long k = 0; k < b; ++k) {{
+         for (long t = 0; t < m; ++t)
+            x[vary[t]] = in[vary[t]][(k0 + k) * step[vary[t]]];
+         {function}(x, y[k]);
+      }}
       for (long j = 0; j < {n_out}; ++j)
-         out[j * n + k] = y[j];
+         for (long k = 0; k < b; ++k)
+            out[j * n + k0 + k] = y[k][j];
    }}
 }}
 """
@@ -249,6 +259,10 @@ class CBatchModel:
         The shared library in the cache, checked against its digest before it was loaded.
     inputs, outputs : tuple of str
         The names of the model's inputs (natural order) and outputs.
+    arguments : dict
+        Input name -> the key :meth:`call` takes it by: the name itself (the C function reads
+        its inputs by position), so the mapping of
+        :class:`~symoro.numeric.compiled.CompiledModel` works unchanged.
     """
 
     _dll: ctypes.CDLL | None
@@ -260,6 +274,7 @@ class CBatchModel:
         self.model_name = model.name
         self.inputs = tuple(s.name for s in model.inputs)
         self.outputs = tuple(s.name for s in model.outputs)
+        self.arguments = {name: name for name in self.inputs}
         self._depends = _depends(model)
         self._offsets = _offsets(len(self.inputs))
         command = " ".join(shlex.quote(w) for w in (*compiler, *FLAGS, "-lm"))
@@ -287,6 +302,10 @@ class CBatchModel:
 
     def __call__(self, **values: Any) -> dict[str, Any]:
         self.check(values)
+        return self.call(values)
+
+    def call(self, arguments: Mapping[str, Any]) -> dict[str, Any]:
+        """The batch function on values by argument name (:attr:`arguments`), unchecked."""
         count = len(self.inputs)
         # scalars go into one buffer; pointers[i] is the address of input i's first value
         scalars = np.zeros(max(count, 1))
@@ -294,7 +313,7 @@ class CBatchModel:
         steps = np.zeros(max(count, 1), dtype=_LONG)
         arrays: dict[int, np.ndarray] = {}
         for i, name in enumerate(self.inputs):
-            value = np.asarray(values[name], dtype=float)
+            value = np.asarray(arguments[name], dtype=float)
             if value.ndim:
                 arrays[i] = value
             else:
@@ -317,16 +336,20 @@ class CBatchModel:
         if not arrays:
             return dict(zip(self.outputs, out[:, 0].tolist(), strict=True))
         varying = frozenset(arrays)
+        rows = out[:, :n].reshape((len(self.outputs), *shape))
+        # the broadcast shape of each set of inputs, computed once per call (many outputs
+        # share their set: with every input of the full shape, all share it)
+        shapes: dict[frozenset[int], tuple[int, ...]] = {varying: shape}
         result: dict[str, Any] = {}
         for j, name in enumerate(self.outputs):
             used = self._depends[j] & varying
-            if used == varying:
-                result[name] = out[j, :n].reshape(shape)
-            elif not used:
+            if not used:
                 result[name] = float(out[j, 0])
-            else:
-                own = np.broadcast_shapes(*(arrays[i].shape for i in used))
-                result[name] = _restricted(out[j, :n].reshape(shape), own)
+                continue
+            own = shapes.get(used)
+            if own is None:
+                own = shapes[used] = np.broadcast_shapes(*(arrays[i].shape for i in used))
+            result[name] = _restricted(rows[j], own)
         return result
 
     def __reduce__(self) -> tuple[Any, ...]:
@@ -360,6 +383,7 @@ def _from_source(source: str, name: str, model_name: str, inputs: tuple[str, ...
     self = CBatchModel.__new__(CBatchModel)
     self.source, self.__name__, self.model_name = source, name, model_name
     self.inputs, self.outputs, self._depends = inputs, outputs, depends
+    self.arguments = {name: name for name in inputs}
     self._offsets = _offsets(len(inputs))
     self._compiler = compiler
     # loaded (or built) on the first call, not here: unpickling needs no compiler
