@@ -10,7 +10,8 @@ Every numeric user of a model goes through it: :meth:`Model.numeric
 <symoro.core.model.Model.numeric>`, the frames of :class:`~symoro.numeric.kinematics.
 FrameKinematics`, the loop residual of :mod:`symoro.numeric.loops`, the DGM of the
 inverse geometric model's numeric checks (:mod:`symoro.geometry.igm`) and the observation
-matrices of identification over N samples (``(N, rows, cols)``, :mod:`symoro.identification`).
+matrices of identification over N samples (``(N, rows, cols)``, :mod:`symoro.identification`,
+which asks for ``backend="auto"``: the C batch library when a C compiler exists).
 
 Examples
 --------
@@ -28,12 +29,13 @@ Examples
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Iterable, Mapping
+from typing import TYPE_CHECKING, Any, Iterable, Literal, Mapping
 
 import numpy as np
 import sympy
 
-from symoro.numeric.compiled import as_input
+from symoro.numeric.cbackend import CBatchModel, CompilerNotFoundError
+from symoro.numeric.compiled import CompiledModel, as_input
 from symoro.numeric.values import MissingValueError, names_to_values
 
 if TYPE_CHECKING:
@@ -61,6 +63,13 @@ class ResultFunction:
         its values for ``variables`` are ignored.
     where : str, optional
         What the model is, for error messages (default: its name).
+    backend : {"numpy", "c", "auto"}
+        The compiled model that computes the outputs (:meth:`Model.compile
+        <symoro.core.model.Model.compile>`): ``"numpy"`` (the default), ``"c"`` (the C batch
+        library; :class:`~symoro.numeric.cbackend.CompilerNotFoundError` without a C
+        compiler) or ``"auto"``: C when a C compiler is found (and the library can be built
+        in, or loaded from, the cache), else NumPy.  They give the same numbers
+        (``benchmarks/bench_backends.py`` compares their speed).
 
     Notes
     -----
@@ -73,10 +82,11 @@ class ResultFunction:
     """
 
     def __init__(self, model: "Model", constants: Mapping[Any, Any] | None = None, *,
-                 variables: Iterable[str] | None = None, where: str | None = None) -> None:
+                 variables: Iterable[str] | None = None, where: str | None = None,
+                 backend: Literal["numpy", "c", "auto"] = "numpy") -> None:
         self.model = model
         self.where = where or model.name
-        self.compiled = model.compile()
+        self.compiled = _compiled(model, backend)
         given = names_to_values(constants)
         inputs = self.compiled.inputs
         if variables is None:
@@ -168,3 +178,17 @@ class ResultFunction:
         rows, cols = self.shape
         return (f"<ResultFunction {self.where}({', '.join(self.variables)}) -> "
                 f"{rows}x{cols}, {len(self.constants)} constants bound>")
+
+
+def _compiled(model: "Model", backend: str) -> CompiledModel | CBatchModel:
+    """The compiled model of ``backend``; ``"auto"``: C, else NumPy when C is not usable."""
+    if backend == "auto":
+        try:
+            return model.compile(backend="c")
+        except (CompilerNotFoundError, OSError):  # no compiler, or a cache it cannot use
+            return model.compile()
+    if backend == "c":
+        return model.compile(backend="c")
+    if backend == "numpy":
+        return model.compile()
+    raise ValueError(f"{model.name}: unknown backend {backend!r} (use 'numpy', 'c' or 'auto')")

@@ -6,7 +6,13 @@ import sympy
 
 import symoro as sm
 from symoro.core.equations import EquationSystem
-from symoro.numeric import MissingValueError, ResultFunction
+from symoro.numeric import (
+    CBatchModel,
+    CompiledModel,
+    CompilerNotFoundError,
+    MissingValueError,
+    ResultFunction,
+)
 from tests.mdh_reference import mdh_matrix, random_robots
 
 
@@ -102,3 +108,45 @@ def test_dynamic_models_give_columns_and_matrices():
     assert A.shape == (6, 6)
     np.testing.assert_allclose(A, A.T, atol=1e-12)  # symmetric, both halves from outputs
     assert np.all(np.linalg.eigvalsh(A) > 0)
+
+
+@pytest.mark.parametrize("builder", [sm.dim, sm.energy_model], ids=["dim", "energy"])
+def test_c_and_numpy_backends_give_the_same_arrays(builder, c_compiler, rng):
+    """The observation matrices of the RX-90 from the C batch library and from NumPy."""
+    model, values = builder(sm.robots.load("rx90")), sm.robots.values("rx90")
+    c, numpy = ResultFunction(model, values, backend="c"), ResultFunction(model, values)
+    assert isinstance(c.compiled, CBatchModel) and isinstance(numpy.compiled, CompiledModel)
+    assert c.variables == numpy.variables and c.constants == numpy.constants
+    states = {n: rng.uniform(-2, 2, 300) for n in numpy.variables}
+    W = c(states)
+    assert W.shape == (300, *model.result.shape)
+    np.testing.assert_allclose(W, numpy(states), rtol=1e-12, atol=1e-12)
+    one = {n: float(v[7]) for n, v in states.items()}  # floats in, one matrix out
+    np.testing.assert_allclose(c(one), W[7], rtol=1e-12, atol=1e-12)
+    # broadcasting: one variable over the rows of a grid, one scalar, the others (4, 5)
+    first, second, *others = numpy.variables
+    grid = {first: rng.uniform(-2, 2, (4, 1)), second: 0.3,
+            **{n: rng.uniform(-2, 2, (4, 5)) for n in others}}
+    assert c(grid).shape == (4, 5, *model.result.shape)
+    np.testing.assert_allclose(c(grid), numpy(grid), rtol=1e-12, atol=1e-12)
+    outputs = c.outputs(grid)
+    for name, value in numpy.outputs(grid).items():
+        assert np.shape(outputs[name]) == np.shape(value), name
+        np.testing.assert_allclose(outputs[name], value, rtol=1e-12, atol=1e-12)
+
+
+def test_auto_backend_is_c_with_a_compiler(c_compiler):
+    model = sm.dim(sm.robots.load("planar2r"))
+    function = ResultFunction(model, sm.robots.values("planar2r"), backend="auto")
+    assert isinstance(function.compiled, CBatchModel)
+
+
+def test_auto_backend_is_numpy_without_a_compiler(monkeypatch):
+    monkeypatch.setenv("CC", "symoro-no-such-compiler")
+    model, values = sm.dim(sm.robots.load("planar2r")), sm.robots.values("planar2r")
+    with pytest.raises(CompilerNotFoundError, match="symoro-no-such-compiler"):
+        ResultFunction(model, values, backend="c")
+    function = ResultFunction(model, values, backend="auto")
+    assert isinstance(function.compiled, CompiledModel)
+    with pytest.raises(ValueError, match="unknown backend 'fortran'"):
+        ResultFunction(model, values, backend="fortran")
