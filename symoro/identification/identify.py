@@ -10,13 +10,14 @@ system ``Y = W χ + ρ`` (guide eq. 3.107).  Gautier and Khalil's weighted least
 3. ``σρ² = ‖Y − W χ̂‖² / (r − c)``, ``Cχ̂ = σρ² (Wᵀ W)⁻¹``, the standard deviations
    ``σχ̂i = √Cii`` and the relative ones ``%σχ̂i = 100 σχ̂i / |χ̂i|``.
 
-Nothing of size r × c is kept: W is evaluated chunk by chunk (the compiled model, NumPy
-broadcasting) and reduced at once to its normal equations, one set per joint — the weighted
-system's are their sum divided by σρj².  They are solved with the columns scaled to unit
-norm (an eigendecomposition of the scaled c × c matrix), which also gives the rank, the
-condition number of W (raw, and with unit columns) and the residual.  A badly excited
-trajectory is reported with a warning: a rank-deficient W (parameters the data cannot
-separate, named), a huge condition number, parameters with a large %σ.
+Nothing of size r × c is kept: W is evaluated chunk by chunk (the compiled C batch library
+when a C compiler exists, else the NumPy model) and reduced at once to its normal equations,
+one set per joint — the weighted system's are their sum divided by σρj².  They are solved
+with the columns scaled to unit norm (an eigendecomposition of the scaled c × c matrix),
+which also gives the rank, the condition number of W (raw, and with unit columns) and the
+residual.  A badly excited trajectory is reported with a warning: a rank-deficient W
+(parameters the data cannot separate, named), a huge condition number, parameters with a
+large %σ.
 
 The residual of the normal equations (``‖y‖² − 2 χ̂ᵀWᵀy + χ̂ᵀWᵀWχ̂``) is exact only to
 about 10⁻⁸ of ‖y‖: when it is that small (simulated data), a second pass over the data
@@ -54,7 +55,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from typing import Any, Iterator, Mapping, Sequence
+from typing import Any, Iterator, Literal, Mapping, Sequence
 
 import numpy as np
 
@@ -406,7 +407,8 @@ def identify(model: RegressorModel, samples: Mapping[Any, Any], torques: Any, *,
              values: Mapping[str, float] | None = None, weighted: bool = True,
              decimation: int | None = None, interval: int = 20, friction: bool = True,
              bandwidth: float | None = None, chunk: int = 4096, percent: float = 10.0,
-             conditioning: float = 1e4) -> Identification:
+             conditioning: float = 1e4,
+             backend: Literal["numpy", "c", "auto"] = "auto") -> Identification:
     """Identify the parameters of ``model`` from sampled data (guide §3.6.3, §5.8).
 
     Parameters
@@ -437,6 +439,10 @@ def identify(model: RegressorModel, samples: Mapping[Any, Any], torques: Any, *,
         Samples evaluated at once (memory ~ chunk × rows × columns doubles).
     percent, conditioning : float
         Thresholds of the warnings on %σ and on the scaled condition number.
+    backend : {"auto", "numpy", "c"}
+        What evaluates W (:class:`~symoro.numeric.result.ResultFunction`): by default the
+        compiled C batch library when a C compiler exists (built once, then taken from the
+        cache), else the NumPy model; the estimates are the same.
 
     Returns
     -------
@@ -445,7 +451,7 @@ def identify(model: RegressorModel, samples: Mapping[Any, Any], torques: Any, *,
     """
     given = _as_samples(samples)
     Y = _torques(model, torques, _length(given))
-    f = ResultFunction(model, values)
+    f = ResultFunction(model, values, backend=backend)
     names = [p.name for p in model.parameters]
     if model.kind == "energy" and friction:
         names += [indexed_name(key, j, wide=model.robot.wide) for key in ("FS", "FV")
@@ -497,5 +503,5 @@ def identification_torques(model: RegressorModel, samples: Mapping[Any, Any],
         raise ValueError("identification_torques: the torques come from the dynamic model "
                          "(symoro.dim)")
     chi = np.array(regressor_values(model, values))
-    W = ResultFunction(model, values)(_as_samples(samples))
+    W = ResultFunction(model, values, backend="auto")(_as_samples(samples))
     return W @ chi

@@ -140,6 +140,20 @@ def test_filtered_model_identifies_without_accelerations(exciting):
     assert all(abs(got[n] - TRUE[n]) < 1e-3 * abs(TRUE[n]) for n in best)
 
 
+def test_c_and_numpy_backends_give_the_same_estimates(model, exciting, c_compiler):
+    _, _, samples, torques = exciting
+    noise = np.random.default_rng(5).normal(size=torques.shape)
+    torques = torques + 0.02 * np.std(torques, axis=0) * noise
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", sm.IdentificationWarning)
+        c, numpy = (sm.identify(model, samples, torques, values=VALUES, backend=backend)
+                    for backend in ("c", "numpy"))
+    assert c.parameters == numpy.parameters and c.rank == numpy.rank
+    np.testing.assert_allclose(c.estimates, numpy.estimates, rtol=1e-10, atol=0)
+    np.testing.assert_allclose(c.sigma, numpy.sigma, rtol=1e-10, atol=0)
+    assert c.residual == pytest.approx(numpy.residual, rel=1e-10)
+
+
 def test_bad_input_is_named(model, exciting):
     _, _, samples, torques = exciting
     with pytest.raises(ValueError, match="torques of shape"):
