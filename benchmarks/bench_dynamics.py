@@ -1,6 +1,6 @@
 """Dynamic models: operation counts against the anchors, generation time, evaluation speed.
 
-Run: ``.venv/bin/python benchmarks/bench_dynamics.py [--quick]``.  Prints three tables (not a
+Run: ``.venv/bin/python benchmarks/bench_dynamics.py [--quick]``.  Prints seven tables (not a
 test; ``--quick`` keeps the sizes small for the smoke test):
 
 1. RX-90 — every dynamic parameter symbolic, FS, FV, IA present, the wrench FX..CZ on link 6
@@ -18,6 +18,9 @@ test; ``--quick`` keeps the sizes small for the smoke test):
 5. Floating chains, n = 6, 12, 24, 48 (the n-link chains of table 2 on a floating base with
    every parameter symbolic): floating IDM and DDM per n, linear growth expected.
 6. The Lagrange model (A, Christoffel C, Q) against Newton–Euler on the same robots.
+7. Summary of the run, one row per RX-90 model (IDM, fast DGM, DDM): generation time,
+   operations, the generated C per call, the C and NumPy batches per state, Pinocchio's
+   C++ and Python ``rnea`` per call (IDM only) and the ratios to the C++ ``rnea``.
 
 Generation times are the best of the repeats, wall clock and process (CPU) time: the machine
 may be shared.
@@ -164,11 +167,16 @@ int main(void)
 
 
 def _state_values(model: sm.Model, rng: np.random.Generator, count: int) -> dict:
+    """The RX-90's parameters, and ``count`` states uniform in [-2, 2] of the other inputs
+    (the joints' q, q̇, q̈, then, for a model that takes them, the torques of the DDM)."""
     values = dict(sm.robots.values("rx90"))
     states = {}
     for j in range(1, 7):
         for key in (f"th{j}", f"QP{j}", f"QDP{j}"):
             states[key] = rng.uniform(-2, 2, count)
+    for s in model.inputs:
+        if s.name not in values and s.name not in states:
+            states[s.name] = rng.uniform(-2, 2, count)
     return values, states
 
 
@@ -326,6 +334,14 @@ def numpy_batch(model: sm.Model, count: int, backend: str = "numpy") -> float:
     return best / count * 1e9
 
 
+def c_batch(model: sm.Model, count: int) -> float | None:
+    """ns per state of the C batch library over ``count`` states, or None without C."""
+    try:
+        return numpy_batch(model, count, backend="c")
+    except (CompilerError, CompilerNotFoundError):
+        return None
+
+
 def table_speed(model: sm.Model, calls: int, states: int) -> dict:
     print()
     print("Evaluation of the RX-90 IDM")
@@ -333,10 +349,7 @@ def table_speed(model: sm.Model, calls: int, states: int) -> dict:
     pin_ns = pinocchio_loop(max(calls // 20, 1000))
     cpp_ns = cpp_pinocchio_loop(max(calls // 4, 1000))
     np_ns = numpy_batch(model, states)
-    try:
-        cb_ns: float | None = numpy_batch(model, states, backend="c")
-    except (CompilerError, CompilerNotFoundError):
-        cb_ns = None
+    cb_ns = c_batch(model, states)
     print("(best of three runs each)")
     print(f"{'generated C, -O2, C loop':<44} {c_ns if c_ns is not None else float('nan'):>10.1f} "
           f"ns/call")
@@ -470,6 +483,45 @@ def table_lagrange(names) -> dict:
     return rows
 
 
+def _cell(value: float | None, width: int, digits: int = 1) -> str:
+    return f"{value:>{width}.{digits}f}" if value is not None else f"{'-':>{width}}"
+
+
+def table_summary(counts: dict, speed: dict, calls: int, states: int, repeat: int) -> list:
+    """One row per RX-90 model of this run: the IDM's numbers from tables 1 and 3, the fast
+    DGM and the DDM generated and timed here by the same helpers."""
+    robot = rx90_tip_wrench()
+    idm_ops, idm_seconds, _, _ = counts["IDM (Newton-Euler)"]
+    rows = [{"model": "IDM (Newton-Euler)", "generation": idm_seconds, "ops": idm_ops,
+             "c": speed["c"], "c_batch": speed["c_batch"], "numpy": speed["numpy"],
+             "cpp": speed["pinocchio_cpp"], "python": speed["pinocchio"]}]
+    dgm_seconds, dgm = timed(sm.fast_dgm, robot, repeat)
+    _, ddm_seconds, ddm, _ = counts["DDM (recursive)"]
+    for label, seconds, model in (("fast DGM", dgm_seconds, dgm),
+                                  ("DDM (recursive)", ddm_seconds, ddm)):
+        rows.append({"model": label, "generation": seconds, "ops": model.ops(),
+                     "c": c_loop(model, calls), "c_batch": c_batch(model, states),
+                     "numpy": numpy_batch(model, states), "cpp": None, "python": None})
+    print()
+    print(f"Summary of this run: RX-90 (FS FV IA, wrench on link 6), generation best of "
+          f"{repeat}, evaluation best of 3, batches of {states} states")
+    print(f"{'model':<20} {'gen [s]':>8} {'mul':>5} {'add':>5} {'C ns/call':>10} "
+          f"{'C batch ns/st':>14} {'NumPy ns/st':>12} {'C++ rnea ns':>12} "
+          f"{'pin.rnea ns':>12} {'C/C++':>6} {'batch/C++':>10}")
+    for r in rows:
+        cpp = r["cpp"]
+        r["c_over_cpp"] = r["c"] / cpp if r["c"] and cpp else None
+        r["batch_over_cpp"] = r["c_batch"] / cpp if r["c_batch"] and cpp else None
+        print(f"{r['model']:<20} {r['generation']:>8.3f} {r['ops'].mul:>5} {r['ops'].add:>5} "
+              f"{_cell(r['c'], 10)} {_cell(r['c_batch'], 14)} {_cell(r['numpy'], 12)} "
+              f"{_cell(cpp, 12)} {_cell(r['python'], 12)} {_cell(r['c_over_cpp'], 6, 2)} "
+              f"{_cell(r['batch_over_cpp'], 10, 2)}")
+    print("C ns/call: the generated C, -O2, in a C loop; batch: Model.compile() over "
+          f"{states} states at once, per state; C++ rnea and pin.rnea (Python loop): "
+          "Pinocchio on the numeric RX-90, the IDM only")
+    return rows
+
+
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="small sizes, few calls")
@@ -478,14 +530,15 @@ def main(argv: list[str] | None = None) -> dict:
     sizes = (6, 12) if args.quick else (6, 12, 24, 48, 96)
     chains = table_chains(sizes)
     idm = counts["IDM (Newton-Euler)"][2]
-    speed = table_speed(idm, calls=20_000 if args.quick else 2_000_000,
-                        states=1_000 if args.quick else 10_000)
+    calls, states = (20_000, 1_000) if args.quick else (2_000_000, 10_000)
+    speed = table_speed(idm, calls=calls, states=states)
     variants = table_variants(repeat=1 if args.quick else 3)
     floating = table_floating_chains((6, 12) if args.quick else (6, 12, 24, 48))
     lagrange = table_lagrange(("planar2r",) if args.quick else ("planar2r", "stanford",
                                                                   "rx90"))
+    summary = table_summary(counts, speed, calls, states, repeat=1 if args.quick else 3)
     return {"counts": counts, "chains": chains, "speed": speed, "variants": variants,
-            "floating_chains": floating, "lagrange": lagrange}
+            "floating_chains": floating, "lagrange": lagrange, "summary": summary}
 
 
 if __name__ == "__main__":

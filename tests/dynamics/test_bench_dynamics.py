@@ -25,3 +25,8 @@ def test_benchmark_runs_quick(capsys):
                                               "mobilearm"}
     assert all(ops.mul > 0 for ops, *_ in variants.values())
     assert [row["n"] for row in result["floating_chains"]] == [6, 12]
+    assert "Summary of this run" in out
+    summary = result["summary"]
+    assert [row["model"] for row in summary] == ["IDM (Newton-Euler)", "fast DGM",
+                                                 "DDM (recursive)"]
+    assert summary[0]["ops"] == ops and all(row["numpy"] > 0 for row in summary)
