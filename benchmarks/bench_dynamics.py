@@ -180,8 +180,9 @@ def _state_values(model: sm.Model, rng: np.random.Generator, count: int) -> dict
     return values, states
 
 
-def c_loop(model: sm.Model, calls: int) -> float | None:
-    """ns per call of the generated C in a C loop, or None without gcc."""
+def c_loop(model: sm.Model, calls: int, defines: tuple[str, ...] = ()) -> float | None:
+    """ns per call of the generated C in a C loop, or None without gcc; ``defines``, e.g.
+    ``("-DSYMORO_SERIES_TRIG",)``, are passed to gcc."""
     if shutil.which("gcc") is None:
         return None
     rng = np.random.default_rng(0)
@@ -196,7 +197,7 @@ def c_loop(model: sm.Model, calls: int) -> float | None:
         folder = Path(folder)
         (folder / "idm.c").write_text(model.to_c(name="rx90_idm"))
         (folder / "driver.c").write_text(driver)
-        subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror",
+        subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", *defines,
                         str(folder / "idm.c"), str(folder / "driver.c"), "-o",
                         str(folder / "bench"), "-lm"], check=True, capture_output=True)
         best = float("inf")
@@ -325,12 +326,15 @@ def numpy_batch(model: sm.Model, count: int, backend: str = "numpy") -> float:
     function = model.compile(backend=backend)
     parameters, states = _state_values(model, np.random.default_rng(1), count)
     arguments = {s.name: states.get(s.name, parameters.get(s.name)) for s in model.inputs}
-    function(**arguments)  # warm up
+    # the last outputs are kept while the next call runs, as a caller keeps its results: else
+    # glibc hands their pages back to the system and every call pays to map them again
+    outputs = function(**arguments)  # warm up
     best = float("inf")
     for _ in range(3):
         start = time.perf_counter()
-        function(**arguments)
+        outputs = function(**arguments)
         best = min(best, time.perf_counter() - start)
+    del outputs
     return best / count * 1e9
 
 
@@ -346,6 +350,7 @@ def table_speed(model: sm.Model, calls: int, states: int) -> dict:
     print()
     print("Evaluation of the RX-90 IDM")
     c_ns = c_loop(model, calls)
+    series_ns = c_loop(model, calls, ("-DSYMORO_SERIES_TRIG",))
     pin_ns = pinocchio_loop(max(calls // 20, 1000))
     cpp_ns = cpp_pinocchio_loop(max(calls // 4, 1000))
     np_ns = numpy_batch(model, states)
@@ -353,6 +358,8 @@ def table_speed(model: sm.Model, calls: int, states: int) -> dict:
     print("(best of three runs each)")
     print(f"{'generated C, -O2, C loop':<44} {c_ns if c_ns is not None else float('nan'):>10.1f} "
           f"ns/call")
+    print(f"{'the same, -DSYMORO_SERIES_TRIG (series sincos)':<44} "
+          f"{series_ns if series_ns is not None else float('nan'):>10.1f} ns/call")
     print(f"{'pin.rnea, Python loop':<44} "
           f"{pin_ns if pin_ns is not None else float('nan'):>10.1f} ns/call")
     print(f"{'Pinocchio C++ rnea, C++ loop':<44} "
@@ -366,10 +373,12 @@ def table_speed(model: sm.Model, calls: int, states: int) -> dict:
               f"pin.rnea / NumPy batch: {pin_ns / np_ns:.1f}")
     if c_ns and cpp_ns:
         print(f"ratio generated C / C++ rnea: {c_ns / cpp_ns:.2f} (aim: at most 0.10)")
+    if series_ns and cpp_ns:
+        print(f"ratio generated C with the series sincos / C++ rnea: {series_ns / cpp_ns:.2f}")
     if cb_ns and cpp_ns:
         print(f"ratio C batch per state / C++ rnea: {cb_ns / cpp_ns:.2f}")
-    return {"c": c_ns, "pinocchio": pin_ns, "pinocchio_cpp": cpp_ns, "numpy": np_ns,
-            "c_batch": cb_ns}
+    return {"c": c_ns, "c_series": series_ns, "pinocchio": pin_ns, "pinocchio_cpp": cpp_ns,
+            "numpy": np_ns, "c_batch": cb_ns}
 
 
 VARIANTS = (

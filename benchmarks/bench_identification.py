@@ -14,8 +14,8 @@ keeps the sizes small for the smoke test).  Counting rule SPEC §4, dead equatio
 4. Base parameters of n-link chains: generation time against n.
 5. Weighted least squares on 10⁵ samples of the RX-90 (6 × 10⁵ rows): time, and peak memory
    in a second run (``tracemalloc``, which traces NumPy's buffers), the regressor evaluated
-   chunk by chunk by the backend ``identify`` chooses (the C batch library when a C compiler
-   exists, else NumPy), compiled beforehand and timed apart.
+   chunk by chunk, by the NumPy backend and by the C batch library (when a C compiler
+   exists), each compiled beforehand and timed apart.
 """
 
 from __future__ import annotations
@@ -31,7 +31,8 @@ import numpy as np
 import sympy
 
 import symoro as sm
-from symoro.numeric import CBatchModel, ResultFunction
+from symoro.numeric import ResultFunction
+from symoro.numeric.cbackend import find_compiler
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_dynamics import rx90_tip_wrench  # noqa: E402  (the same RX-90 variant)
@@ -162,10 +163,6 @@ def table_least_squares(samples: int) -> dict:
     robot = sm.robots.load("rx90")
     values = sm.robots.values("rx90")
     model = sm.dim(robot)
-    # the backend identify uses (C when a C compiler exists), kept on the model: built once,
-    # or loaded from the cache, before the timed runs
-    compile_seconds, function = _timed(ResultFunction, model, values, backend="auto")
-    backend = "C batch" if isinstance(function.compiled, CBatchModel) else "NumPy"
     trajectory = sm.excitation.fourier(robot, harmonics=5, frequency=0.1, amplitude=1.2,
                                        seed=3)
     t = np.linspace(0.0, 10 * trajectory.period, samples, endpoint=False)
@@ -175,18 +172,26 @@ def table_least_squares(samples: int) -> dict:
     torques = identification_torques(model, data, values)
     rng = np.random.default_rng(0)
     torques = torques + 0.02 * np.std(torques, axis=0) * rng.normal(size=torques.shape)
+    backends = ["numpy"] + (["c"] if find_compiler() else [])
+    times = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", sm.IdentificationWarning)
-        seconds, result = _timed(sm.identify, model, data, torques, values=values)
+        for backend in backends:
+            # compiled once per model (kept on it), before the timed run
+            compile_seconds, _ = _timed(ResultFunction, model, values, backend=backend)
+            seconds, result = _timed(sm.identify, model, data, torques, values=values,
+                                     backend=backend)
+            times[backend] = (seconds, compile_seconds)
+            print(f"least squares, W by the {backend} backend: {seconds:.2f} s (target 2 s: "
+                  f"{'met' if seconds < 2 else 'NOT met'}); compiling W's model "
+                  f"{compile_seconds:.2f} s, once per model, before")
         tracemalloc.start()  # a second run for the memory: tracing slows it down
         sm.identify(model, data, torques, values=values)
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
-    stored = 6 * samples * len(model.parameters) * 8
+    seconds, compile_seconds = times["numpy"]
     solve = seconds
-    print(f"least squares (identify, W by the {backend} backend) {solve:.2f} s (target 2 s: "
-          f"{'met' if solve < 2 else 'NOT met'}); compiling the model {compile_seconds:.2f} s, "
-          "once per model, before")
+    stored = 6 * samples * len(model.parameters) * 8
     print(f"peak memory {peak / 2**20:.1f} MiB (W itself would be {stored / 2**20:.0f} MiB), "
           f"condition number {result.condition_scaled:.3g} (unit columns), rank "
           f"{result.rank}")
@@ -195,7 +200,7 @@ def table_least_squares(samples: int) -> dict:
     worst = max(abs(result.as_dict()[n] - true[n]) / abs(true[n]) for n in best)
     print(f"10 best-excited parameters: largest relative error {100 * worst:.3f} %")
     return {"seconds": seconds, "solve": solve, "peak": peak, "result": result,
-            "backend": backend, "compile": compile_seconds}
+            "backends": times, "compile": compile_seconds}
 
 
 def main(argv: list[str] | None = None) -> dict:

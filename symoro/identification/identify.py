@@ -10,8 +10,8 @@ system ``Y = W χ + ρ`` (guide eq. 3.107).  Gautier and Khalil's weighted least
 3. ``σρ² = ‖Y − W χ̂‖² / (r − c)``, ``Cχ̂ = σρ² (Wᵀ W)⁻¹``, the standard deviations
    ``σχ̂i = √Cii`` and the relative ones ``%σχ̂i = 100 σχ̂i / |χ̂i|``.
 
-Nothing of size r × c is kept: W is evaluated chunk by chunk (the compiled C batch library
-when a C compiler exists, else the NumPy model) and reduced at once to its normal equations,
+Nothing of size r × c is kept: W is evaluated chunk by chunk (the compiled NumPy model, or
+with ``backend="c"`` the C batch library) and reduced at once to its normal equations,
 one set per joint — the weighted system's are their sum divided by σρj².  They are solved
 with the columns scaled to unit norm (an eigendecomposition of the scaled c × c matrix),
 which also gives the rank, the condition number of W (raw, and with unit columns) and the
@@ -408,7 +408,7 @@ def identify(model: RegressorModel, samples: Mapping[Any, Any], torques: Any, *,
              decimation: int | None = None, interval: int = 20, friction: bool = True,
              bandwidth: float | None = None, chunk: int = 4096, percent: float = 10.0,
              conditioning: float = 1e4,
-             backend: Literal["numpy", "c", "auto"] = "auto") -> Identification:
+             backend: Literal["numpy", "c", "auto"] = "numpy") -> Identification:
     """Identify the parameters of ``model`` from sampled data (guide §3.6.3, §5.8).
 
     Parameters
@@ -439,10 +439,11 @@ def identify(model: RegressorModel, samples: Mapping[Any, Any], torques: Any, *,
         Samples evaluated at once (memory ~ chunk × rows × columns doubles).
     percent, conditioning : float
         Thresholds of the warnings on %σ and on the scaled condition number.
-    backend : {"auto", "numpy", "c"}
-        What evaluates W (:class:`~symoro.numeric.result.ResultFunction`): by default the
-        compiled C batch library when a C compiler exists (built once, then taken from the
-        cache), else the NumPy model; the estimates are the same.
+    backend : {"numpy", "c", "auto"}
+        What evaluates W (:class:`~symoro.numeric.result.ResultFunction`): the NumPy model
+        (default), the C batch library (``"c"``; ``"auto"``: when a C compiler exists), the
+        same estimates.  For the RX-90's 52 columns over 10⁵ samples the two take the same
+        time (W is half of it, the normal equations the rest), and C costs a first build.
 
     Returns
     -------
@@ -503,5 +504,5 @@ def identification_torques(model: RegressorModel, samples: Mapping[Any, Any],
         raise ValueError("identification_torques: the torques come from the dynamic model "
                          "(symoro.dim)")
     chi = np.array(regressor_values(model, values))
-    W = ResultFunction(model, values, backend="auto")(_as_samples(samples))
+    W = ResultFunction(model, values)(_as_samples(samples))
     return W @ chi
