@@ -37,12 +37,14 @@ Array = np.ndarray
 
 def simulate(model: Model, q0: Sequence[float], qd0: Sequence[float], t: Array,
              torque: Any = None, values: Mapping[str, float] | None = None,
-             substeps: int = 1) -> tuple[Array, Array]:
+             substeps: int = 1, backend: str = "numpy") -> tuple[Array, Array]:
     """Integrate a direct dynamic model (outputs ``QDPj``, e.g. :func:`symoro.ddm`) in time.
 
     Classical fourth-order Runge–Kutta on the state (q, q̇), ``substeps`` steps per interval
-    of ``t``; the model is compiled once.  ``torque(t, q, qd)`` returns the torques Γ as a
-    sequence (one per moving joint; default: zero), ``values`` any other input of the model.
+    of ``t``; the model is compiled once, by ``backend`` (:meth:`symoro.Model.compile`:
+    ``"numpy"``, or ``"c"`` for the C batch library, faster per step).  ``torque(t, q, qd)``
+    returns the torques Γ as a sequence (one per moving joint; default: zero), ``values``
+    any other input of the model.
     Returns ``(q, qd)`` of shape ``(n, len(t))`` (guide §3.6.1: simulation).
 
     >>> import symoro as sm
@@ -55,7 +57,7 @@ def simulate(model: Model, q0: Sequence[float], qd0: Sequence[float], t: Array,
     (2.0, 1.0)
     """
     robot = model.robot
-    function = model.compile()
+    function = model.compile(backend=backend)  # type: ignore[call-overload]
     joints = robot.moving_joints
     q_names = [robot.frame(j).q.name for j in joints]
     qp_names = [indexed_name("QP", j, wide=robot.wide) for j in joints]

@@ -121,3 +121,17 @@ def test_simulate_checks_the_torques_it_is_given():
     with pytest.raises(ValueError, match="torque\\(t, q, qd\\) must give 2 values, got shape"):
         simulate(model, [0.0, 0.0], [0.0, 0.0], np.linspace(0, 1, 3), values=values,
                  torque=lambda t, q, qd: [1.0])
+
+
+def test_the_c_backend_integrates_the_same_motion(c_compiler):
+    robot = sm.robots.load("rx90").subs(sm.robots.values("rx90"))
+    for j in range(1, 7):
+        robot = robot.replace_link(j, FS=0, FV=0, FX=0, FY=0, FZ=0, CX=0, CY=0, CZ=0)
+    ddm = sm.ddm(robot)
+    t = np.linspace(0.0, 0.2, 11)
+    q0 = [0.3, -0.5, 0.8, 0.2, 0.6, -0.4]
+    by_numpy = simulate(ddm, q0, [0.0] * 6, t, substeps=2)
+    by_c = simulate(ddm, q0, [0.0] * 6, t, substeps=2, backend="c")
+    for a, b in zip(by_numpy, by_c, strict=True):
+        assert np.abs(b - a).max() <= 1e-12 * max(1.0, np.abs(a).max())
+    assert np.abs(by_c[0][:, -1] - q0).max() > 1e-3  # it fell: not a motion of rest
