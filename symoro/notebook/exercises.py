@@ -37,6 +37,8 @@ from typing import Any
 import numpy as np
 import sympy
 
+from symoro.core.equations import as_basic
+
 __all__ = ["check", "is_right", "RIGHT", "NOT_YET"]
 
 RIGHT = "✔ right"
@@ -76,14 +78,14 @@ def _same_array(answer: Any, expected: Any, tol: float) -> bool:
 
 
 def _same_sympy(answer: Any, expected: Any) -> bool:
-    # answers are objects the student built, never text: no sympify of a string here
+    # answers are objects the student built, never text: as_basic refuses a string
     if isinstance(expected, sympy.MatrixBase):
         if not isinstance(answer, sympy.MatrixBase) or answer.shape != expected.shape:
             return False
         return all(sympy.simplify(x - y) == 0 for x, y in zip(answer, expected, strict=True))
     if not isinstance(answer, (sympy.Basic, int, float)) or isinstance(answer, bool):
         return False
-    return bool(sympy.simplify(sympy.sympify(answer) - expected) == 0)
+    return bool(sympy.simplify(as_basic(answer) - expected) == 0)
 
 
 def _same_text(answer: Any, expected: str) -> bool:
