@@ -190,7 +190,6 @@ def table_least_squares(samples: int) -> dict:
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
     seconds, compile_seconds = times["numpy"]
-    solve = seconds
     stored = 6 * samples * len(model.parameters) * 8
     print(f"peak memory {peak / 2**20:.1f} MiB (W itself would be {stored / 2**20:.0f} MiB), "
           f"condition number {result.condition_scaled:.3g} (unit columns), rank "
@@ -199,7 +198,7 @@ def table_least_squares(samples: int) -> dict:
     best = result.best(10)
     worst = max(abs(result.as_dict()[n] - true[n]) / abs(true[n]) for n in best)
     print(f"10 best-excited parameters: largest relative error {100 * worst:.3f} %")
-    return {"seconds": seconds, "solve": solve, "peak": peak, "result": result,
+    return {"seconds": seconds, "solve": seconds, "peak": peak, "result": result,
             "backends": times, "compile": compile_seconds}
 
 

@@ -106,9 +106,8 @@ def _series(first: int, last: int) -> str:
 
 # π/2 = _PIO2_HI + _PIO2_LO: HI keeps 33 significant bits, so that k·HI is exact for
 # |k| < 2^20 and x − k·HI has no rounding (Cody and Waite's reduction)
-_HALF_PI = math.pi / 2
-_PIO2_HI = math.ldexp(math.floor(math.ldexp(_HALF_PI, 33 - math.frexp(_HALF_PI)[1])),
-                      math.frexp(_HALF_PI)[1] - 33)
+_EXPONENT = math.frexp(math.pi / 2)[1]
+_PIO2_HI = math.ldexp(math.floor(math.ldexp(math.pi / 2, 33 - _EXPONENT)), _EXPONENT - 33)
 _PIO2_LO = float((sympy.pi / 2).evalf(60) - sympy.Rational(_PIO2_HI))  # the rest, rounded
 #: Reduction bound of the series sincos: beyond it (and for NaN, ±inf) the C library's.
 SINCOS_BOUND = 1.0e5

@@ -51,12 +51,11 @@ def stl_triangles(path: str | Path, max_triangles: int = MAX_TRIANGLES) -> np.nd
     """
     path = Path(path)
     data = path.read_bytes()
-    if len(data) >= 84:
-        count = int.from_bytes(data[80:84], "little")
-        if len(data) == 84 + _BINARY.itemsize * count:  # binary: its size is exact
-            _check_count(path, count, max_triangles)
-            records = np.frombuffer(data, dtype=_BINARY, count=count, offset=84)
-            return _finite(path, records["vertices"].astype(float))
+    count = _binary_count(data)
+    if count is not None:
+        _check_count(path, count, max_triangles)
+        records = np.frombuffer(data, dtype=_BINARY, count=count, offset=84)
+        return _finite(path, records["vertices"].astype(float))
     # a binary header may begin with "solid" too: a NUL byte tells it is no text
     if not data.lstrip().startswith(b"solid") or b"\0" in data:
         raise StlError(f"{path.name}: neither a binary STL (its size does not match its "
@@ -76,10 +75,8 @@ def stl_with_normals(path: str | Path) -> bytes:
     of its vertices, as STL orders them).  Other files come back as they are.
     """
     data = Path(path).read_bytes()
-    if len(data) < 84:
-        return data
-    count = int.from_bytes(data[80:84], "little")
-    if len(data) != 84 + _BINARY.itemsize * count:
+    count = _binary_count(data)
+    if count is None:
         return data
     records = np.frombuffer(data, dtype=_BINARY, count=count, offset=84).copy()
     zero = ~np.any(records["normal"], axis=1)
@@ -91,6 +88,14 @@ def stl_with_normals(path: str | Path) -> bytes:
     records["normal"][zero] = np.divide(normals, length, out=np.zeros_like(normals),
                                         where=length > 0)
     return data[:84] + records.tobytes()
+
+
+def _binary_count(data: bytes) -> int | None:
+    """The triangle count of a binary STL (its size is exact), or None for another file."""
+    if len(data) < 84:
+        return None
+    count = int.from_bytes(data[80:84], "little")
+    return count if len(data) == 84 + _BINARY.itemsize * count else None
 
 
 def _check_count(path: Path, count: int, limit: int) -> None:

@@ -11,7 +11,7 @@ Every numeric user of a model goes through it: :meth:`Model.numeric
 FrameKinematics`, the loop residual of :mod:`symoro.numeric.loops`, the DGM of the
 inverse geometric model's numeric checks (:mod:`symoro.geometry.igm`) and the observation
 matrices of identification over N samples (``(N, rows, cols)``, :mod:`symoro.identification`,
-which asks for ``backend="auto"``: the C batch library when a C compiler exists).
+whose ``identify(..., backend=...)`` passes its choice here).
 
 Examples
 --------
@@ -182,13 +182,9 @@ class ResultFunction:
 
 def _compiled(model: "Model", backend: str) -> CompiledModel | CBatchModel:
     """The compiled model of ``backend``; ``"auto"``: C, else NumPy when C is not usable."""
-    if backend == "auto":
-        try:
-            return model.compile(backend="c")
-        except (CompilerNotFoundError, OSError):  # no compiler, or a cache it cannot use
-            return model.compile()
-    if backend == "c":
+    if backend != "auto":  # compile() checks the name
+        return model.compile(backend=backend)  # type: ignore[call-overload]
+    try:
         return model.compile(backend="c")
-    if backend == "numpy":
+    except (CompilerNotFoundError, OSError):  # no compiler, or a cache it cannot use
         return model.compile()
-    raise ValueError(f"{model.name}: unknown backend {backend!r} (use 'numpy', 'c' or 'auto')")
