@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 
 import symoro as sm
-from symoro.numeric import CompilerError, CompilerNotFoundError
+from symoro.runtime import CompilerError, CompilerNotFoundError
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_geometry import chain  # noqa: E402  (the same n-link chains)

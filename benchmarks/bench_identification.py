@@ -31,8 +31,8 @@ import numpy as np
 import sympy
 
 import symoro as sm
-from symoro.numeric import ResultFunction
-from symoro.numeric.cbackend import find_compiler
+from symoro.runtime import ResultFunction
+from symoro.runtime.cbackend import find_compiler
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_dynamics import rx90_tip_wrench  # noqa: E402  (the same RX-90 variant)

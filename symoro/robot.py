@@ -32,6 +32,8 @@ from typing import Any, Mapping, Sequence, SupportsIndex, TypeAlias, TypeVar
 
 import sympy
 
+from symoro import services
+
 __all__ = [
     "Structure",
     "Frame",
@@ -997,10 +999,9 @@ class Robot:
         return state
 
     def _repr_html_(self) -> str:
-        # why: the printers import this module (a cycle at import time)
-        from symoro.codegen.html import robot_html
-
-        return robot_html(self)
+        # the printers sit above the description: they provide its HTML (symoro.services)
+        html: str = services.lookup("display.robot_html")(self)
+        return html
 
     def __repr__(self) -> str:
         kind = {Structure.SIMPLE: "simple", Structure.TREE: "tree",

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from symoro.numeric.cbackend import CompilerNotFoundError, find_compiler
+from symoro.runtime.cbackend import CompilerNotFoundError, find_compiler
 
 
 @pytest.fixture

@@ -120,11 +120,11 @@ def test_the_private_name_check_finds_them():
 
 
 def test_generated_code_is_the_only_code_compiled():
-    """No exec or eval anywhere; compile() only on the printed model, in numeric/compiled.py."""
+    """No exec or eval anywhere; compile() only on the printed model, in runtime/compiled.py."""
     found = []
     for path in _modules():
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
                     and node.func.id in ("exec", "eval", "compile")):
                 found.append((str(path.relative_to(PACKAGE)), node.func.id))
-    assert found == [("numeric/compiled.py", "compile")]
+    assert found == [("runtime/compiled.py", "compile")]

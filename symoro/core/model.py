@@ -24,19 +24,39 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any, Iterable, Literal, Mapping, overload
+from typing import Any, Callable, Iterable, Mapping, Protocol
 
 import numpy as np
 import sympy
 
-from symoro.codegen import c, html, latex, matlab, python, text
+from symoro import services
 from symoro.core.ops import OpCount, count_equations
 
-if TYPE_CHECKING:
-    from symoro.numeric.cbackend import CBatchModel
-    from symoro.numeric.compiled import CompiledModel
+__all__ = ["Model", "ModelFunction", "natural_key"]
 
-__all__ = ["Model", "natural_key"]
+
+class ModelFunction(Protocol):
+    """What :meth:`Model.compile` returns, whatever the backend (:mod:`symoro.runtime`).
+
+    ``f(**inputs) -> {output name: value}``; :attr:`inputs` are the model's input names in
+    order, :attr:`arguments` the name each takes in the generated code, :meth:`check` names
+    the missing ones, :meth:`call` takes the generated code's argument names directly.
+    """
+
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    arguments: dict[str, str]
+
+    def __call__(self, **inputs: Any) -> dict[str, Any]: ...
+
+    def check(self, values: Mapping[str, Any]) -> None: ...
+
+    def call(self, arguments: Mapping[str, Any]) -> dict[str, Any]: ...
+
+
+def _printer(service: str) -> Callable[..., str]:
+    """The printer or display that an upper layer provides (:mod:`symoro.services`)."""
+    return services.lookup(service)
 
 
 def natural_key(symbol: sympy.Symbol | str) -> tuple[int | str, ...]:
@@ -175,24 +195,18 @@ class Model:
         return offline, online
 
     # -- numbers ------------------------------------------------------------------------
-    @overload
-    def compile(self, backend: Literal["numpy"] = ...) -> "CompiledModel": ...
-
-    @overload
-    def compile(self, backend: Literal["c"]) -> "CBatchModel": ...
-
-    def compile(self, backend: str = "numpy") -> "CompiledModel | CBatchModel":
+    def compile(self, backend: str = "numpy") -> ModelFunction:
         """A function ``f(**inputs) -> {output name: value}``; scalars and arrays broadcast.
 
         Parameters
         ----------
         backend : {"numpy", "c"}
             ``"numpy"`` (the default): the module printed by :meth:`to_python`, compiled from
-            memory (:class:`symoro.numeric.compiled.CompiledModel`).  ``"c"``: the C printed
+            memory (:class:`symoro.runtime.compiled.CompiledModel`).  ``"c"``: the C printed
             by :meth:`to_c` plus a loop over the states, built with the system C compiler
             into a shared library cached in the user's cache directory and loaded with
-            ctypes (:class:`symoro.numeric.cbackend.CBatchModel`); it raises
-            :class:`~symoro.numeric.cbackend.CompilerNotFoundError` when there is no C
+            ctypes (:class:`symoro.runtime.cbackend.CBatchModel`); it raises
+            :class:`~symoro.runtime.cbackend.CompilerNotFoundError` when there is no C
             compiler.  Both are called alike and give the same numbers.
 
         Each backend's function is built once and kept on the model: later calls return the
@@ -215,23 +229,16 @@ class Model:
         key = "_compiled" if backend == "numpy" else f"_compiled_{backend}"
         compiled = self.__dict__.get(key)
         if compiled is None:
-            if backend == "numpy":
-                # why: the numeric layer builds on this module (it is imported on first use)
-                from symoro.numeric.compiled import compile_model
-
-                compiled = compile_model(self)
-            else:
-                # why: the numeric layer builds on this module (it is imported on first use)
-                from symoro.numeric.cbackend import compile_c
-
-                compiled = compile_c(self)
+            # the runtime sits above the core: it provides the compilers (symoro.services)
+            compiled = services.lookup(f"compile.{backend}")(self)
             object.__setattr__(self, key, compiled)
-        return compiled
+        compiled_function: ModelFunction = compiled
+        return compiled_function
 
     def evaluate(self, values: Mapping[str | sympy.Symbol, Any]) -> dict[str, Any]:
         """Evaluate the outputs for numeric inputs; every input must be given.
 
-        Raises :class:`~symoro.numeric.values.MissingValueError` (a :class:`KeyError`)
+        Raises :class:`~symoro.runtime.values.MissingValueError` (a :class:`KeyError`)
         naming the inputs without a value; other keys are ignored.
         """
         given = {(k if isinstance(k, str) else k.name): v for k, v in values.items()}
@@ -243,7 +250,7 @@ class Model:
         """The result matrix for numeric inputs, shaped like ``result`` (plus broadcast axes).
 
         The broadcast axes of array inputs come last: ``(rows, cols, ...)``
-        (:class:`symoro.numeric.result.ResultFunction` puts them first).  A model of a robot
+        (:class:`symoro.runtime.result.ResultFunction` puts them first).  A model of a robot
         with no moving joint (every frame fixed, ``sigma = 2``) is valid and empty: its
         ``result`` has no entry and this returns an empty array of the same shape, whatever
         the values.
@@ -252,35 +259,32 @@ class Model:
             return np.zeros(tuple(self.result.shape))
         function = self.__dict__.get("_result")  # kept like the compiled function
         if function is None:
-            # why: the numeric layer builds on this module (it is imported on first use)
-            from symoro.numeric.result import ResultFunction
-
-            function = ResultFunction(self)
+            function = services.lookup("compile.result")(self)
             object.__setattr__(self, "_result", function)
         array = function(values)
         return np.moveaxis(array, (-2, -1), (0, 1)) if array.ndim > 2 else array
 
     # -- printers -----------------------------------------------------------------------
     def to_text(self, **options: Any) -> str:
-        return text.print_model(self, **options)
+        return _printer("print.text")(self, **options)
 
     def to_latex(self, **options: Any) -> str:
-        return latex.print_model(self, **options)
+        return _printer("print.latex")(self, **options)
 
     def to_python(self, **options: Any) -> str:
-        return python.print_model(self, **options)
+        return _printer("print.python")(self, **options)
 
     def to_c(self, **options: Any) -> str:
-        return c.print_model(self, **options)
+        return _printer("print.c")(self, **options)
 
     def to_matlab(self, **options: Any) -> str:
-        return matlab.print_model(self, **options)
+        return _printer("print.matlab")(self, **options)
 
     def _repr_latex_(self) -> str:
-        return html.model_latex(self)
+        return _printer("display.model_latex")(self)
 
     def _repr_html_(self) -> str:
-        return html.model_html(self)
+        return _printer("display.model_html")(self)
 
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)

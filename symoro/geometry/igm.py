@@ -85,8 +85,8 @@ from symoro.core.ops import count_ops
 from symoro.core.trig import lower_degree, reduce_pythagorean
 from symoro.geometry.transforms import fast_dgm
 from symoro.kinematics.jacobian import jacobian
-from symoro.numeric.result import ResultFunction
 from symoro.robot import Robot
+from symoro.runtime.result import ResultFunction
 
 __all__ = ["igm", "IGMModel", "IGMError", "POSE_NAMES", "pose_values", "METHODS"]
 

@@ -30,8 +30,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from symoro.numeric.result import ResultFunction
 from symoro.robot import Robot
+from symoro.runtime.result import ResultFunction
 
 __all__ = ["FourierTrajectory", "fourier", "optimize", "condition_number"]
 

@@ -61,8 +61,8 @@ import numpy as np
 
 from symoro.identification.regressor import RegressorModel, regressor_values
 from symoro.identification.signals import fir_lowpass
-from symoro.numeric.result import ResultFunction
 from symoro.robot import indexed_name
+from symoro.runtime.result import ResultFunction
 
 __all__ = ["identify", "Identification", "IdentificationWarning", "identification_torques"]
 
@@ -440,7 +440,7 @@ def identify(model: RegressorModel, samples: Mapping[Any, Any], torques: Any, *,
     percent, conditioning : float
         Thresholds of the warnings on %σ and on the scaled condition number.
     backend : {"numpy", "c", "auto"}
-        What evaluates W (:class:`~symoro.numeric.result.ResultFunction`): the NumPy model
+        What evaluates W (:class:`~symoro.runtime.result.ResultFunction`): the NumPy model
         (default), the C batch library (``"c"``; ``"auto"``: when a C compiler exists), the
         same estimates.  For the RX-90's 52 columns over 10⁵ samples the two take the same
         time (W is half of it, the normal equations the rest), and C costs a first build.

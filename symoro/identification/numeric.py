@@ -1,7 +1,7 @@
 """Random states for the numeric side of identification.
 
 The identification models become numbers through the numeric layer's one adapter,
-:class:`symoro.numeric.result.ResultFunction`: given sample arrays of length N, it returns
+:class:`symoro.runtime.result.ResultFunction`: given sample arrays of length N, it returns
 their result ``(N, rows, cols)`` (the model compiled once, NumPy broadcasting).  This module
 draws the states those samples are taken at.
 

@@ -38,8 +38,8 @@ from symoro.geometry.loops import LoopError, loop_solution, solve_loops
 from symoro.identification.numeric import random_states
 from symoro.identification.parameters import check_identifiable_robot
 from symoro.identification.regressor import RegressorModel, dim
-from symoro.numeric.result import ResultFunction
 from symoro.robot import Robot
+from symoro.runtime.result import ResultFunction
 
 __all__ = ["NumericBaseParameters", "numeric_base_parameters", "closed_states",
            "geometry_values"]

@@ -57,8 +57,8 @@ from symoro.core.model import Model
 from symoro.geometry.loops import LoopError, solve_loops
 from symoro.kinematics.jacobian import jacobian_columns
 from symoro.kinematics.recursion import LinkRecursion, Names
-from symoro.numeric.result import ResultFunction
 from symoro.robot import Robot
+from symoro.runtime.result import ResultFunction
 
 __all__ = ["kinematic_constraints", "velocity_constraints", "g_matrix",
            "g_numeric", "loop_branches"]

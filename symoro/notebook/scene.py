@@ -60,8 +60,8 @@ from symoro.io.urdf import UrdfError, UrdfVisual, resolve_mesh
 from symoro.io.urdf_mdh import UrdfMapping, UrdfWarning
 from symoro.notebook.stl import StlError, stl_triangles, stl_with_normals
 from symoro.numeric.kinematics import FrameKinematics
-from symoro.numeric.values import MissingValueError, number
 from symoro.robot import Robot
+from symoro.runtime.values import MissingValueError, number
 
 __all__ = ["RobotScene", "SceneRecorder", "ViewerError", "FrameVisual", "frame_geometry",
            "missing_symbols", "scene_html", "segment_transform", "urdf_visuals", "ROOT",

@@ -69,8 +69,8 @@ from symoro.notebook.scene import (
 from symoro.notebook.server import MeshcatServer, viewer_url
 from symoro.numeric.kinematics import FrameKinematics
 from symoro.numeric.loops import LoopSolver
-from symoro.numeric.values import MissingValueError, names_to_values
 from symoro.robot import Robot
+from symoro.runtime.values import MissingValueError, names_to_values
 
 __all__ = ["RobotViewer", "ViewerError", "MissingValuesError", "MeshcatServer", "scene_html",
            "StaticScene", "REVOLUTE_STEP"]

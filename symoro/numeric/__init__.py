@@ -1,39 +1,46 @@
-"""The numeric layer: models turned into NumPy functions, and what is computed with them.
+"""The numeric solvers, above the model packages: what is computed with compiled models.
 
-One of each piece, every numeric user of a model going through it:
-
-- :mod:`.compiled` — :class:`CompiledModel`, the printed Python module loaded from memory;
-  :meth:`Model.compile() <symoro.core.model.Model.compile>` builds it once per model;
-- :mod:`.cbackend` — :class:`CBatchModel`, the model's C and a loop over states in a shared
-  library built once (cached by the hash of its source, checked before loading) and called
-  through ctypes: ``model.compile(backend="c")``;
-- :mod:`.result` — :class:`ResultFunction`, inputs -> the array of ``model.result``
-  (broadcast axes first), constant parameters bound once;
-- :mod:`.values` — :func:`number` (a parameter as a float) and :class:`MissingValueError`;
 - :mod:`.kinematics` — :class:`FrameKinematics`, the world transforms of every frame;
 - :mod:`.loops` — :class:`LoopSolver`, the loop equations solved (closed form, then
-  Levenberg–Marquardt, then least squares), :class:`LoopResidual`;
+  Levenberg–Marquardt, then least squares), :class:`LoopResidual`, :func:`solve_loops`;
+- :mod:`.ik` — the numeric inverse geometric model (damped least squares) and the numeric
+  evaluation of the closed-form IGM behind :meth:`IGMModel.solutions
+  <symoro.geometry.igm.IGMModel.solutions>`;
 - :mod:`.trajectories` — :func:`quintic`, :func:`evaluate_along`;
 - :mod:`.simulation` — :func:`simulate` (the DDM integrated), :func:`energies`.
 
+Compiling a model is the runtime's work (:mod:`symoro.runtime`): the names that lived here
+before (``ResultFunction``, ``CompiledModel``…) still import from this package for one
+release, with a :class:`DeprecationWarning`.
+
+>>> import numpy as np
 >>> import symoro as sm
->>> from symoro.numeric import ResultFunction
+>>> from symoro.numeric import FrameKinematics
 >>> robot = sm.robots.load("planar2r")
->>> T = ResultFunction(sm.fast_dgm(robot), sm.robots.values("planar2r"))
->>> T({"th1": 0.0, "th2": 0.0}).shape
+>>> frames = FrameKinematics(robot, sm.robots.values("planar2r"))
+>>> frames.world({"th1": 0.0, "th2": 0.0}).shape[-2:]
 (4, 4)
 """
 
-from symoro.numeric.cbackend import CBatchModel, CompilerError, CompilerNotFoundError
-from symoro.numeric.compiled import CompiledModel, compile_model
+import warnings
+from typing import Any
+
+from symoro import runtime as _runtime
 from symoro.numeric.kinematics import FrameKinematics
 from symoro.numeric.loops import LoopResidual, LoopSolver, levenberg_marquardt
-from symoro.numeric.result import ResultFunction
 from symoro.numeric.simulation import energies, simulate
 from symoro.numeric.trajectories import evaluate_along, quintic
-from symoro.numeric.values import MissingValueError, number
 
-__all__ = ["CompiledModel", "compile_model", "CBatchModel", "CompilerError",
-           "CompilerNotFoundError", "ResultFunction", "MissingValueError", "number",
-           "FrameKinematics", "LoopSolver", "LoopResidual", "levenberg_marquardt",
+__all__ = ["FrameKinematics", "LoopSolver", "LoopResidual", "levenberg_marquardt",
            "quintic", "evaluate_along", "simulate", "energies"]
+
+_MOVED = ("CompiledModel", "compile_model", "CBatchModel", "CompilerError",
+          "CompilerNotFoundError", "ResultFunction", "MissingValueError", "number")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _MOVED:
+        warnings.warn(f"symoro.numeric.{name} moved to symoro.runtime.{name}; the old name "
+                      "goes in the next release", DeprecationWarning, stacklevel=2)
+        return getattr(_runtime, name)
+    raise AttributeError(f"module 'symoro.numeric' has no attribute {name!r}")

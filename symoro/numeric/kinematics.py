@@ -2,7 +2,7 @@
 
 :class:`FrameKinematics` compiles the symbolic transforms ``0Tj`` of
 :func:`symoro.geometry.transforms.transform` once per frame, binds the numeric parameters
-once (:class:`~symoro.numeric.result.ResultFunction`) and returns ``Z · 0Tj`` for joint values
+once (:class:`~symoro.runtime.result.ResultFunction`) and returns ``Z · 0Tj`` for joint values
 that may be arrays: the viewer moves its scene with it, the workspace plot sweeps a grid and
 :func:`~symoro.numeric.simulation.energies` differentiates it.
 
@@ -22,9 +22,9 @@ from typing import Any, Mapping
 import numpy as np
 
 from symoro.geometry.transforms import transform
-from symoro.numeric.result import ResultFunction
-from symoro.numeric.values import names_to_values, number
 from symoro.robot import Robot
+from symoro.runtime.result import ResultFunction
+from symoro.runtime.values import names_to_values, number
 
 __all__ = ["FrameKinematics"]
 

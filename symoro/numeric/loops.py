@@ -39,9 +39,9 @@ import numpy as np
 
 from symoro.core.model import Model
 from symoro.geometry.loops import LoopError, loop_constraints, loop_solution
-from symoro.numeric.result import ResultFunction
-from symoro.numeric.values import names_to_values
 from symoro.robot import Robot
+from symoro.runtime.result import ResultFunction
+from symoro.runtime.values import names_to_values
 
 __all__ = ["LoopResidual", "LoopSolver", "levenberg_marquardt", "unknown_names"]
 
@@ -63,7 +63,7 @@ class LoopResidual:
     constants : mapping, optional
         Values bound once (parameters, and the joint values that stay fixed).
     variables : iterable of str, optional
-        The names given at each call (see :class:`~symoro.numeric.result.ResultFunction`).
+        The names given at each call (see :class:`~symoro.runtime.result.ResultFunction`).
     model : Model, optional
         ``loop_constraints(robot)``, when already built.
 

@@ -26,9 +26,9 @@ import numpy as np
 
 from symoro.core.model import Model
 from symoro.numeric.kinematics import FrameKinematics
-from symoro.numeric.values import MissingValueError
-from symoro.numeric.values import number as as_number
 from symoro.robot import Robot, indexed_name
+from symoro.runtime.values import MissingValueError
+from symoro.runtime.values import number as as_number
 
 __all__ = ["simulate", "energies"]
 

@@ -20,7 +20,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from symoro.core.model import Model
-from symoro.numeric.compiled import as_input
+from symoro.runtime.compiled import as_input
 
 __all__ = ["quintic", "evaluate_along"]
 

@@ -23,7 +23,7 @@ from mdh_reference import random_robot
 
 import symoro as sm
 from symoro.identification.parameters import parameter_robot, without_wrench
-from symoro.numeric.result import ResultFunction
+from symoro.runtime.result import ResultFunction
 
 N_ROBOTS = 50
 STATES = 36  # rows = STATES × joints, well above the 13 columns per link

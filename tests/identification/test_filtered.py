@@ -15,7 +15,7 @@ from mdh_reference import random_robot
 import symoro as sm
 from symoro.identification.parameters import without_wrench
 from symoro.identification.regressor import regressor_values
-from symoro.numeric.result import ResultFunction
+from symoro.runtime.result import ResultFunction
 
 
 def _motion(names, t, rng):

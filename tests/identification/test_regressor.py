@@ -21,7 +21,7 @@ import symoro as sm
 from symoro.identification.numeric_base import closed_states
 from symoro.identification.parameters import without_wrench
 from symoro.identification.regressor import regressor_values
-from symoro.numeric.result import ResultFunction
+from symoro.runtime.result import ResultFunction
 
 
 def _batch(states):

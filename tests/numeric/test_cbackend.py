@@ -12,8 +12,8 @@ import pytest
 import sympy
 
 import symoro as sm
-from symoro.numeric import MissingValueError, cbackend
-from symoro.numeric.cbackend import CBatchModel, CompilerError, CompilerNotFoundError
+from symoro.runtime import MissingValueError, cbackend
+from symoro.runtime.cbackend import CBatchModel, CompilerError, CompilerNotFoundError
 
 pytestmark = pytest.mark.skipif(shutil.which("cc") is None and shutil.which("gcc") is None,
                                 reason="no C compiler")

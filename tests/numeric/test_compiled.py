@@ -13,7 +13,7 @@ import sympy
 import symoro as sm
 from symoro.codegen import python
 from symoro.core.equations import EquationSystem
-from symoro.numeric import CompiledModel, MissingValueError
+from symoro.runtime import CompiledModel, MissingValueError
 
 
 def _ratio_model(name="ratio"):

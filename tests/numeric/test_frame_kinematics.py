@@ -5,7 +5,8 @@ import pytest
 import sympy
 
 import symoro as sm
-from symoro.numeric import FrameKinematics, MissingValueError
+from symoro.numeric import FrameKinematics
+from symoro.runtime import MissingValueError
 from tests.mdh_reference import mdh_matrix, random_robots
 
 

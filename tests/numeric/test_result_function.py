@@ -6,7 +6,7 @@ import sympy
 
 import symoro as sm
 from symoro.core.equations import EquationSystem
-from symoro.numeric import (
+from symoro.runtime import (
     CBatchModel,
     CompiledModel,
     CompilerNotFoundError,

@@ -34,12 +34,12 @@ from typing import TYPE_CHECKING, Any, Iterable, Literal, Mapping
 import numpy as np
 import sympy
 
-from symoro.numeric.cbackend import CBatchModel, CompilerNotFoundError
-from symoro.numeric.compiled import CompiledModel, as_input
-from symoro.numeric.values import MissingValueError, names_to_values
+from symoro.runtime.cbackend import CompilerNotFoundError
+from symoro.runtime.compiled import as_input
+from symoro.runtime.values import MissingValueError, names_to_values
 
 if TYPE_CHECKING:
-    from symoro.core.model import Model
+    from symoro.core.model import Model, ModelFunction
 
 __all__ = ["ResultFunction"]
 
@@ -59,14 +59,14 @@ class ResultFunction:
     variables : iterable of str, optional
         The inputs given at each call.  By default, every input not in ``constants``.  When
         given, ``constants`` must hold every other input (else
-        :class:`~symoro.numeric.values.MissingValueError` names them, after ``where``) and
+        :class:`~symoro.runtime.values.MissingValueError` names them, after ``where``) and
         its values for ``variables`` are ignored.
     where : str, optional
         What the model is, for error messages (default: its name).
     backend : {"numpy", "c", "auto"}
         The compiled model that computes the outputs (:meth:`Model.compile
         <symoro.core.model.Model.compile>`): ``"numpy"`` (the default), ``"c"`` (the C batch
-        library; :class:`~symoro.numeric.cbackend.CompilerNotFoundError` without a C
+        library; :class:`~symoro.runtime.cbackend.CompilerNotFoundError` without a C
         compiler) or ``"auto"``: C when a C compiler is found (and the library can be built
         in, or loaded from, the cache), else NumPy.  They give the same numbers
         (``benchmarks/bench_backends.py`` compares their speed).
@@ -180,10 +180,10 @@ class ResultFunction:
                 f"{rows}x{cols}, {len(self.constants)} constants bound>")
 
 
-def _compiled(model: "Model", backend: str) -> CompiledModel | CBatchModel:
+def _compiled(model: "Model", backend: str) -> ModelFunction:
     """The compiled model of ``backend``; ``"auto"``: C, else NumPy when C is not usable."""
     if backend != "auto":  # compile() checks the name
-        return model.compile(backend=backend)  # type: ignore[call-overload]
+        return model.compile(backend=backend)
     try:
         return model.compile(backend="c")
     except (CompilerNotFoundError, OSError):  # no compiler, or a cache it cannot use

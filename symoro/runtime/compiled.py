@@ -34,7 +34,7 @@ import numpy as np
 
 from symoro.codegen import python
 from symoro.codegen.names import rename_map
-from symoro.numeric.values import MissingValueError
+from symoro.runtime.values import MissingValueError
 
 if TYPE_CHECKING:
     from symoro.core.model import Model
@@ -101,7 +101,7 @@ class CompiledModel:
         self.arguments = {s.name: renames.get(s, s).name for s in model.inputs}
 
     def check(self, values: Mapping[str, Any]) -> None:
-        """Raise :class:`~symoro.numeric.values.MissingValueError` naming absent inputs."""
+        """Raise :class:`~symoro.runtime.values.MissingValueError` naming absent inputs."""
         missing = [name for name in self.inputs if name not in values]
         if missing:
             raise MissingValueError(f"{self.model_name}: missing input value(s): "

@@ -1,7 +1,7 @@
 """The compiled batch backend: a model's C plus a loop over N states, loaded with ctypes.
 
 :meth:`Model.compile(backend="c") <symoro.core.model.Model.compile>` returns a
-:class:`CBatchModel`, called like the NumPy :class:`~symoro.numeric.compiled.CompiledModel`:
+:class:`CBatchModel`, called like the NumPy :class:`~symoro.runtime.compiled.CompiledModel`:
 ``f(**inputs) -> {output name: value}``, scalars and arrays broadcasting alike (an output has
 the broadcast shape of the inputs it depends on; a float when they are all scalars).
 
@@ -52,7 +52,7 @@ import numpy as np
 import sympy
 
 from symoro.codegen import c
-from symoro.numeric.values import MissingValueError
+from symoro.runtime.values import MissingValueError
 
 if TYPE_CHECKING:
     from symoro.core.model import Model
@@ -262,7 +262,7 @@ class CBatchModel:
     arguments : dict
         Input name -> the key :meth:`call` takes it by: the name itself (the C function reads
         its inputs by position), so the mapping of
-        :class:`~symoro.numeric.compiled.CompiledModel` works unchanged.
+        :class:`~symoro.runtime.compiled.CompiledModel` works unchanged.
     """
 
     _dll: ctypes.CDLL | None
@@ -294,7 +294,7 @@ class CBatchModel:
                                    ctypes.c_void_p]
 
     def check(self, values: Mapping[str, Any]) -> None:
-        """Raise :class:`~symoro.numeric.values.MissingValueError` naming absent inputs."""
+        """Raise :class:`~symoro.runtime.values.MissingValueError` naming absent inputs."""
         missing = [name for name in self.inputs if name not in values]
         if missing:  # the message of CompiledModel.check
             raise MissingValueError(f"{self.model_name}: missing input value(s): "

@@ -13,7 +13,7 @@ Examples
 >>> number(d, {}, "d, frame 3")
 Traceback (most recent call last):
 ...
-symoro.numeric.values.MissingValueError: d, frame 3: no numeric value for D3 (pass values=...)
+symoro.runtime.values.MissingValueError: d, frame 3: no numeric value for D3 (pass values=...)
 """
 
 from __future__ import annotations
