@@ -11,7 +11,10 @@ LaTeX, Python, C or Matlab and evaluates numerically.
 (4, 4)
 """
 
-from symoro import notebook, robots  # notebook is light: its widgets load on first use
+# codegen, runtime, numeric and models provide services to the layers below them (the Model's
+# printers and compilers, the IGM's solutions, the registry's dynamic models: symoro.services);
+# notebook is light: its widgets load on first use
+from symoro import codegen, models, notebook, numeric, robots, runtime  # noqa: F401
 from symoro.core.budget import Budget, BudgetError
 from symoro.core.model import Model
 from symoro.core.ops import OpCount, count_ops

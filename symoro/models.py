@@ -28,16 +28,24 @@ Examples
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Callable, Mapping
+from typing import Any, Callable, Mapping
 
-if TYPE_CHECKING:
-    from symoro.robot import Robot
+from symoro import dynamics, geometry, identification, kinematics, services
+from symoro.dynamics.flexible import flexible_joints
+from symoro.robot import Robot
+
+#: ``Model.name`` of the models that use the dynamic parameters: their listings show the
+#: dynamic tables (:func:`dynamic_model_names`, which the text printer asks for).
+DYNAMIC_MODELS = frozenset({"idm", "inm", "ccg", "ddm", "lag", "dim", "energy", "filtered"})
+
+#: The model packages whose public functions the registry names (the layers below it).
+_BUILDERS = (geometry, kinematics, dynamics, identification)
 
 __all__ = ["ModelSpec", "Option", "Language", "MODELS", "LANGUAGES", "MENUS", "CALLS",
-           "BASE_ROBOT", "model_spec", "menu_entries", "dynamic_model_names"]
+           "BASE_ROBOT", "DYNAMIC_MODELS", "model_spec", "menu_entries",
+           "dynamic_model_names"]
 
 #: How the command passes ``--frames`` to a model function: ``robot`` (no frames),
 #: ``two_frames`` (``f(robot, i, j)``, default 0 and the first terminal frame),
@@ -113,9 +121,6 @@ class ModelSpec:
         One line for ``symoro list``.
     call : str
         How the command passes ``--frames`` (one of :data:`CALLS`).
-    dynamic : bool
-        It uses the dynamic parameters: its listing shows the dynamic tables, and it has a
-        form in base inertial parameters when ``base`` says how.
     base : str or None
         How to get the model in base inertial parameters: the function's keyword (``"base"``),
         :data:`BASE_ROBOT` (the function of the robot of base parameters), or None (no such
@@ -140,7 +145,6 @@ class ModelSpec:
     function: str
     description: str
     call: str = "robot"
-    dynamic: bool = False
     base: str | None = None
     menu: str | None = None
     label: str | None = None
@@ -156,21 +160,28 @@ class ModelSpec:
         if self.menu is not None and (self.menu not in MENUS or not self.label):
             raise ValueError(f"model {self.name!r}: menu {self.menu!r} needs a label and one "
                              f"of {MENUS}")
+        if not self.model_name:
+            object.__setattr__(self, "model_name", self.name)
         if self.base is not None and not self.dynamic:
             raise ValueError(f"model {self.name!r}: base parameters are for dynamic models")
         unknown = set(self.languages) - set(LANGUAGES)
         if unknown:
             raise ValueError(f"model {self.name!r}: unknown languages {sorted(unknown)}")
-        if not self.model_name:
-            object.__setattr__(self, "model_name", self.name)
+
+    @property
+    def dynamic(self) -> bool:
+        """It uses the dynamic parameters (its ``model_name`` is one of
+        :data:`DYNAMIC_MODELS`): its listing shows the dynamic tables, and it has a form in
+        base inertial parameters when ``base`` says how."""
+        return self.model_name in DYNAMIC_MODELS
 
     def resolve(self) -> Callable[..., Any]:
-        """The :mod:`symoro` function that builds the model."""
-        # imported when asked for: symoro imports the printers, which read this module
-        function = getattr(importlib.import_module("symoro"), self.function, None)
-        if not callable(function):
-            raise LookupError(f"model {self.name!r}: symoro has no function {self.function!r}")
-        return function
+        """The :mod:`symoro` function that builds the model (from its model package)."""
+        for package in _BUILDERS:
+            if self.function in package.__all__:
+                function: Callable[..., Any] = getattr(package, self.function)
+                return function
+        raise LookupError(f"model {self.name!r}: symoro has no function {self.function!r}")
 
 
 # -- the robots a model applies to --------------------------------------------------------
@@ -196,9 +207,6 @@ def _fixed_base(robot: Robot) -> bool:
 
 
 def _flexible(robot: Robot) -> bool:
-    # why: the dynamics import the printers, and the text printer reads this registry
-    from symoro.dynamics.flexible import flexible_joints
-
     return bool(flexible_joints(robot))
 
 
@@ -301,71 +309,70 @@ _ALL: tuple[ModelSpec, ...] = (
               "mobile robot", menu="Kinematic", label="Posture kinematics (mobile robot)",
               applies=_mobile, model_name="mobile"),
     # Dynamic (guide §5.7; seed §IV)
-    ModelSpec("idm", "idm", "inverse dynamic model (Newton-Euler)", dynamic=True,
-              base="base", menu="Dynamic", label="Inverse dynamic model (Newton-Euler)"),
-    ModelSpec("inm", "inertia_matrix", "inertia matrix A", dynamic=True, base=BASE_ROBOT,
+    ModelSpec("idm", "idm", "inverse dynamic model (Newton-Euler)", base="base",
+              menu="Dynamic", label="Inverse dynamic model (Newton-Euler)"),
+    ModelSpec("inm", "inertia_matrix", "inertia matrix A", base=BASE_ROBOT,
               menu="Dynamic", label="Inertia matrix"),
-    ModelSpec("ccg", "ccg", "centrifugal, Coriolis and gravity torques H", dynamic=True,
-              base=BASE_ROBOT, menu="Dynamic",
-              label="Centrifugal, Coriolis & gravity torques"),
-    ModelSpec("ddm", "ddm", "direct dynamic model", dynamic=True, base=BASE_ROBOT,
+    ModelSpec("ccg", "ccg", "centrifugal, Coriolis and gravity torques H", base=BASE_ROBOT,
+              menu="Dynamic", label="Centrifugal, Coriolis & gravity torques"),
+    ModelSpec("ddm", "ddm", "direct dynamic model", base=BASE_ROBOT,
               menu="Dynamic", label="Direct dynamic model"),
     ModelSpec("lag", "lagrange", "Lagrange model: A, the Christoffel form of C, and Q",
-              dynamic=True, base=BASE_ROBOT, menu="Dynamic",
+              base=BASE_ROBOT, menu="Dynamic",
               label="Lagrange model (A, C, Q)", applies=_fixed_base),
     ModelSpec("clidm", "closed_loop_idm", "inverse dynamic model on the active joints "
-              "(loops)", dynamic=True, base=BASE_ROBOT, menu="Dynamic",
+              "(loops)", base=BASE_ROBOT, menu="Dynamic",
               label="Inverse dynamic model on the active joints (loops)", applies=_loops,
               model_name="idm"),
     ModelSpec("clinm", "closed_loop_inertia_matrix", "inertia matrix on the active joints "
-              "(loops)", dynamic=True, base=BASE_ROBOT, menu="Dynamic",
+              "(loops)", base=BASE_ROBOT, menu="Dynamic",
               label="Inertia matrix on the active joints (loops)", applies=_loops,
               model_name="inm"),
     ModelSpec("clccg", "closed_loop_ccg", "centrifugal, Coriolis and gravity torques on the "
-              "active joints (loops)", dynamic=True, base=BASE_ROBOT, menu="Dynamic",
+              "active joints (loops)", base=BASE_ROBOT, menu="Dynamic",
               label="Centrifugal, Coriolis & gravity torques on the active joints (loops)",
               applies=_loops, model_name="ccg"),
     ModelSpec("clddm", "closed_loop_ddm", "direct dynamic model on the active joints "
-              "(loops)", dynamic=True, base=BASE_ROBOT, menu="Dynamic",
+              "(loops)", base=BASE_ROBOT, menu="Dynamic",
               label="Direct dynamic model on the active joints (loops)", applies=_loops,
               model_name="ddm"),
     ModelSpec("flidm", "flexible_idm", "inverse dynamic model with flexible joints",
-              dynamic=True, menu="Dynamic", label="Inverse dynamic model (flexible joints)",
+              menu="Dynamic", label="Inverse dynamic model (flexible joints)",
               options=(Option("reference", "reference joints", "bool", _false), _WORLD),
               applies=_flexible, model_name="idm"),
     ModelSpec("flddm", "flexible_ddm", "direct dynamic model with flexible joints",
-              dynamic=True, menu="Dynamic", label="Direct dynamic model (flexible joints)",
+              menu="Dynamic", label="Direct dynamic model (flexible joints)",
               options=(Option("reference", "reference joints", "bool", _false), _WORLD),
               applies=_flexible, model_name="ddm"),
     ModelSpec("fidm", "floating_idm", "inverse dynamic model of a floating base (base "
-              "acceleration and torques)", dynamic=True, menu="Dynamic",
+              "acceleration and torques)", menu="Dynamic",
               label="Inverse dynamic model (floating base)", options=(_WORLD,),
               applies=_floating, model_name="idm"),
     ModelSpec("fddm", "floating_ddm", "direct dynamic model of a floating base",
-              dynamic=True, menu="Dynamic", label="Direct dynamic model (floating base)",
+              menu="Dynamic", label="Direct dynamic model (floating base)",
               options=(_WORLD,), applies=_floating, model_name="ddm"),
     ModelSpec("bwr", "base_wrench", "base wrench and joint torques for a given base motion",
-              dynamic=True, menu="Dynamic", label="Base wrench (moving base)",
+              menu="Dynamic", label="Base wrench (moving base)",
               applies=_moving_base, model_name="idm"),
     ModelSpec("finm", "floating_inertia_matrix", "inertia matrix of the robot with its base",
-              dynamic=True, menu="Dynamic", label="Inertia matrix with the base",
+              menu="Dynamic", label="Inertia matrix with the base",
               applies=_moving_base, model_name="inm"),
     ModelSpec("fccg", "floating_ccg", "centrifugal, Coriolis and gravity terms with the "
-              "base", dynamic=True, menu="Dynamic",
+              "base", menu="Dynamic",
               label="Centrifugal, Coriolis & gravity terms with the base",
               applies=_moving_base, model_name="ccg"),
     ModelSpec("midm", "mobile_idm", "inverse dynamic model of a wheeled mobile robot "
-              "(actuated joints)", dynamic=True, menu="Dynamic",
+              "(actuated joints)", menu="Dynamic",
               label="Inverse dynamic model (mobile robot)", applies=_mobile,
               model_name="idm"),
     ModelSpec("mddm", "mobile_ddm", "direct dynamic model of a wheeled mobile robot",
-              dynamic=True, menu="Dynamic", label="Direct dynamic model (mobile robot)",
+              menu="Dynamic", label="Direct dynamic model (mobile robot)",
               applies=_mobile, model_name="ddm"),
     ModelSpec("minm", "mobile_inertia_matrix", "inertia matrix of a wheeled mobile robot "
-              "(actuated joints)", dynamic=True, menu="Dynamic",
+              "(actuated joints)", menu="Dynamic",
               label="Inertia matrix (mobile robot)", applies=_mobile, model_name="inm"),
     ModelSpec("mccg", "mobile_ccg", "centrifugal, Coriolis and gravity torques of a wheeled "
-              "mobile robot", dynamic=True, menu="Dynamic",
+              "mobile robot", menu="Dynamic",
               label="Centrifugal, Coriolis & gravity torques (mobile robot)",
               applies=_mobile, model_name="ccg"),
     # Identification (guide §5.8)
@@ -374,16 +381,15 @@ _ALL: tuple[ModelSpec, ...] = (
               label="Base inertial parameters", options=_FRICTION_ROTOR,
               applies=_fixed_base, languages=_TEXT, returns_model=False),
     ModelSpec("dim", "dim", "dynamic identification model, the regressor W of "
-              "Gamma = W chi", dynamic=True,
-              base="base", menu="Identification", label="Dynamic identification model",
+              "Gamma = W chi", base="base", menu="Identification",
+              label="Dynamic identification model",
               options=_FRICTION_ROTOR, applies=_fixed_base),
     ModelSpec("energy", "energy_model", "energy identification model H = h(q, q') chi",
-              dynamic=True, base="base",
+              base="base",
               menu="Identification", label="Energy identification model",
               options=(Option("rotor", "rotor inertia IA", "bool", _true),),
               applies=_fixed_base),
-    ModelSpec("filtered", "filtered_model", "filtered identification model", dynamic=True,
-              base="base",
+    ModelSpec("filtered", "filtered_model", "filtered identification model", base="base",
               menu="Identification", label="Filtered identification model",
               options=_FRICTION_ROTOR, applies=_fixed_base),
 )
@@ -408,7 +414,8 @@ def menu_entries(menu: str | None = None) -> tuple[ModelSpec, ...]:
                  if spec.menu is not None and (menu is None or spec.menu == menu))
 
 
+@services.provide("models.dynamic")
 def dynamic_model_names() -> frozenset[str]:
     """``Model.name`` of the models that use the dynamic parameters (their listings show the
-    dynamic tables)."""
-    return frozenset(spec.model_name for spec in MODELS.values() if spec.dynamic)
+    dynamic tables): :data:`DYNAMIC_MODELS`."""
+    return DYNAMIC_MODELS

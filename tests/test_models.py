@@ -49,9 +49,14 @@ def test_the_readers_use_the_registry():
     assert menu.Option is models.Option
     assert menu.LANGUAGES == {lang.label: (lang.method, lang.extension)
                               for lang in models.LANGUAGES.values()}
-    assert text.DYNAMIC_MODELS == models.dynamic_model_names()
-    assert {"idm", "inm", "ccg", "ddm", "lag", "dim", "energy"} <= text.DYNAMIC_MODELS
-    assert "fgm" not in text.DYNAMIC_MODELS
+    assert {"idm", "inm", "ccg", "ddm", "lag", "dim", "energy"} <= models.DYNAMIC_MODELS
+    assert "fgm" not in models.DYNAMIC_MODELS
+    # the text printer asks the registry (symoro.services), it keeps no list of its own
+    robot = sm.robots.load("planar2r")
+    assert "Inertial parameters" in text.print_model(sm.idm(robot))
+    assert "Inertial parameters" not in text.print_model(sm.fast_dgm(robot))
+    with pytest.warns(DeprecationWarning, match="dynamic_model_names"):
+        assert text.DYNAMIC_MODELS == models.dynamic_model_names()
 
 
 @pytest.mark.parametrize("module", ["cli.py", "notebook/menu.py", "codegen/text.py"])

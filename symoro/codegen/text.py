@@ -29,24 +29,21 @@ j  a(j)  sigma  mu  gamma  b  alpha  d  theta  r
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Iterable, Sequence
+import warnings
+from typing import TYPE_CHECKING, Any, Iterable, Sequence
 
 import sympy
 from sympy.printing.str import StrPrinter
 
+from symoro import services
 from symoro.codegen.names import float_literal
-from symoro.models import dynamic_model_names
 from symoro.robot import BASE_MOTION_FIELDS, Robot
 
 if TYPE_CHECKING:
     from symoro.core.model import Model
 
-__all__ = ["print_model", "format_table", "geometric_table", "dynamic_table",
-           "DYNAMIC_MODELS"]
+__all__ = ["print_model", "format_table", "geometric_table", "dynamic_table"]
 
-#: Model names whose listings show the dynamic tables (besides models whose inputs are
-#: dynamic parameters of the robot): the dynamic models of the registry :mod:`symoro.models`.
-DYNAMIC_MODELS = dynamic_model_names()
 
 _INERTIAL = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M", "IA", "FS", "FV")
 _WRENCH = ("FX", "FY", "FZ", "CX", "CY", "CZ")
@@ -120,7 +117,8 @@ def _dynamic_symbols(robot: "Robot") -> set[sympy.Symbol]:
 
 
 def _is_dynamic(model: "Model") -> bool:
-    if model.name in DYNAMIC_MODELS:
+    # the registry, above the printers, says which models are dynamic (symoro.services)
+    if model.name in services.lookup("models.dynamic")():
         return True
     return bool(set(model.inputs) & _dynamic_symbols(model.robot))
 
@@ -152,7 +150,8 @@ def print_model(model: "Model", *, tables: bool = True) -> str:
     model : Model
     tables : bool
         Include the robot's parameter tables in the header (the dynamic ones only for
-        dynamic models: a name of :data:`DYNAMIC_MODELS` or inputs among the robot's
+        dynamic models: a name of :func:`symoro.models.dynamic_model_names` or inputs among
+        the robot's
         dynamic parameters).
 
     Returns
@@ -167,3 +166,11 @@ def print_model(model: "Model", *, tables: bool = True) -> str:
     lines += [f"{symbol.name} = {printer.doprint(rhs)}" for symbol, rhs in model.equations]
     lines += ["", f"Number of operations: {model.ops()}"]
     return "\n".join(lines) + "\n"
+
+
+def __getattr__(name: str) -> Any:
+    if name == "DYNAMIC_MODELS":  # deprecated: the registry holds it
+        warnings.warn("symoro.codegen.text.DYNAMIC_MODELS is deprecated: use "
+                      "symoro.models.dynamic_model_names()", DeprecationWarning, stacklevel=2)
+        return services.lookup("models.dynamic")()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

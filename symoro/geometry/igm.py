@@ -67,7 +67,6 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
-import warnings
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Sequence
 
@@ -77,6 +76,7 @@ from sympy.polys.domains import EX, QQ, RR
 from sympy.polys.polyerrors import CoercionFailed
 from sympy.polys.rings import ring
 
+from symoro import services
 from symoro.core.budget import Budget
 from symoro.core.equations import EquationSystem, new_system
 from symoro.core.frames import elementary_matrix, frame_matrix, inverse_transform, product
@@ -84,9 +84,7 @@ from symoro.core.model import Model
 from symoro.core.ops import count_ops
 from symoro.core.trig import lower_degree, reduce_pythagorean
 from symoro.geometry.transforms import fast_dgm
-from symoro.kinematics.jacobian import jacobian
 from symoro.robot import Robot
-from symoro.runtime.result import ResultFunction
 
 __all__ = ["igm", "IGMModel", "IGMError", "POSE_NAMES", "pose_values", "METHODS"]
 
@@ -605,8 +603,8 @@ class IGMModel(Model):
 
     For the closed-form methods ``result`` is m × n: row s is solution s, column k the
     variable of joint ``joints[k]``; outputs ``th1_1 … th6_8`` (variable, solution).  For
-    the numeric method the equations are those of the fast DGM ``0Tn`` and the model's
-    ``jacobian`` is iterated on.
+    the numeric method the equations are those of the fast DGM ``0Tn``, on whose Jacobian
+    :func:`symoro.numeric.ik.igm_solver` iterates.
     """
 
     joints: tuple[int, ...] = ()
@@ -614,49 +612,19 @@ class IGMModel(Model):
     frame: int = 0
     use: str = "snaP"
     steps: tuple[tuple[int, str, str], ...] = ()       # (joint, equation type, equation)
-    jacobian_model: Any = field(default=None, compare=False)
 
     def solver(self, values: Mapping[str, float] | None = None, *, start: Any = None,
                tol: float = 1e-9) -> Callable[[Any], Any]:
         """A function ``T -> solutions`` with the generated code compiled once.
 
         ``T`` is one 4 × 4 pose (the result is an (m, n) array) or a stack of them,
-        shape (k, 4, 4) (the result is a list of k arrays).  See :meth:`solutions`.
+        shape (k, 4, 4) (the result is a list of k arrays).  See :meth:`solutions`; the
+        numbers are computed by :func:`symoro.numeric.ik.igm_solver`.
         """
-        values = dict(values or {})
-        dgm = _DGM(self.robot, self.frame, self.joints, values)
-        revolute = np.array([self.robot.frame(j).is_revolute for j in self.joints])
-        columns = [_COLUMNS[ch] for ch in self.use]
-        if self.method == "numeric":
-            jacobian = _Jacobian(self, values)
-        else:
-            missing = [s.name for s in self.inputs
-                       if s.name not in values and s.name not in _POSE_SET]
-            if missing:
-                raise KeyError(f"igm: missing value(s) for {', '.join(missing)}")
-            table = ResultFunction(self, values, variables=_POSE_SET)  # (…, m, n)
-
-        def solve(T: Any) -> Any:
-            poses = np.asarray(T, dtype=float)
-            single = poses.ndim == 2
-            poses = poses.reshape((-1,) + poses.shape[-2:])
-            if poses.shape[1:] not in ((4, 4), (3, 4)):
-                raise ValueError(f"expected 4 x 4 pose matrices, got shape {np.shape(T)}")
-            if self.method == "numeric":
-                candidates = [np.array(_damped_least_squares(dgm, jacobian, pose, self.use,
-                                                             start, len(self.joints), tol))
-                              for pose in poses]
-            else:
-                pose = {POSE_NAMES[r][c]: poses[:, r, c] for r in range(3) for c in range(4)}
-                with np.errstate(all="ignore"), warnings.catch_warnings():
-                    warnings.simplefilter("ignore", RuntimeWarning)
-                    candidates = list(np.broadcast_to(table(pose),
-                                                      (len(poses),) + table.shape))
-            results = [_clean(rows, pose, dgm, revolute, columns, tol)
-                       for rows, pose in zip(candidates, poses, strict=True)]
-            return results[0] if single else results
-
-        return solve
+        # the numeric solvers sit above the model packages: they provide it (symoro.services)
+        solver: Callable[[Any], Any] = services.lookup("igm.solver")(
+            self, values, start=start, tol=tol)
+        return solver
 
     def solutions(self, T: Any, values: Mapping[str, float] | None = None, *,
                   start: Any = None, tol: float = 1e-9) -> Any:
@@ -670,107 +638,6 @@ class IGMModel(Model):
         (0, n) array.  A stack of poses (k, 4, 4) gives a list of k arrays.
         """
         return self.solver(values, start=start, tol=tol)(T)
-
-
-_POSE_SET = frozenset(name for row in POSE_NAMES for name in row)
-
-
-class _DGM:
-    """0Tn of the chain, numerically (vectorised over configurations)."""
-
-    def __init__(self, robot: Robot, frame: int, joints: Sequence[int],
-                 values: Mapping[str, float]):
-        self.model = fast_dgm(robot, 0, frame)
-        self.names = [_joint_name(robot, j) for j in joints]
-        missing = [s.name for s in self.model.inputs
-                   if s.name not in values and s.name not in self.names]
-        if missing:
-            raise KeyError(f"igm: missing value(s) for {', '.join(missing)}")
-        self.function = ResultFunction(self.model, values, variables=self.names)
-
-    def __call__(self, Q: np.ndarray) -> np.ndarray:
-        """(N, n) joint values -> (N, 4, 4) poses."""
-        Q = np.atleast_2d(np.asarray(Q, dtype=float))
-        T = self.function({n: Q[:, k] for k, n in enumerate(self.names)})
-        return np.broadcast_to(T, (len(Q), 4, 4))
-
-
-def _clean(rows: np.ndarray, target: np.ndarray, dgm: _DGM, revolute: np.ndarray,
-           columns: list[int], tol: float) -> np.ndarray:
-    rows = np.asarray(rows, dtype=float).reshape(-1, len(revolute))
-    rows = rows[np.all(np.isfinite(rows), axis=1)]
-    n = len(revolute)
-    if not len(rows):
-        return np.zeros((0, n))
-    rows[:, revolute] = np.mod(rows[:, revolute] + np.pi, 2 * np.pi) - np.pi
-    scale = max(1.0, float(np.abs(target[:3, 3]).max()))
-    errors = np.abs(dgm(rows)[:, :3, columns] - target[:3, columns]).max(axis=(1, 2)) / scale
-    kept: list[np.ndarray] = []
-    for row, error in zip(rows, errors, strict=True):
-        if not error < 1e3 * tol:
-            continue
-        if any(np.all(np.abs(_wrapped(row - other, revolute)) < 1e-7) for other in kept):
-            continue
-        kept.append(row)
-    return np.array(kept, dtype=float).reshape(len(kept), n)
-
-
-def _wrapped(delta: np.ndarray, revolute: np.ndarray) -> np.ndarray:
-    out = delta.copy()
-    out[revolute] = np.mod(out[revolute] + np.pi, 2 * np.pi) - np.pi
-    return out
-
-
-# -- numeric method ----------------------------------------------------------------------
-
-class _Jacobian:
-    """0Jn of the chain's joints, numerically."""
-
-    def __init__(self, model: "IGMModel", values: Mapping[str, float]):
-        self.columns = [j - 1 for j in model.joints]
-        self.names = [model.robot.frame(j).q.name for j in model.joints]
-        self.function = ResultFunction(model.jacobian_model, values, variables=self.names)
-
-    def __call__(self, q: np.ndarray) -> np.ndarray:
-        values = {n: float(x) for n, x in zip(self.names, q, strict=True)}
-        return self.function(values)[:, self.columns]
-
-
-def _damped_least_squares(dgm: _DGM, jacobian: _Jacobian, target: np.ndarray, use: str,
-                          start: Any, n: int, tol: float) -> list[np.ndarray]:
-    """``q += Jᵀ(JJᵀ + λ²I)⁻¹ e`` from each start point (guide §2.9.3, eq. 2.48 with Z = 0)."""
-    starts = np.zeros((1, n)) if start is None else np.atleast_2d(np.asarray(start, float))
-    if starts.shape[1] != n:
-        raise ValueError(f"start: expected {n} joint values per row, got {starts.shape[1]}")
-    rows = _error_rows(use)
-    out = []
-    for q in starts:
-        q = q.copy()
-        for _ in range(200):
-            error = _pose_error(dgm(q)[0], target, use)
-            if np.abs(error).max() < 1e-3 * tol:
-                break
-            J = jacobian(q)[rows]
-            damping = 1e-6 + 1e-2 * min(1.0, float(np.linalg.norm(error)))
-            q = q + J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(len(J)), error)
-        out.append(q)
-    return out
-
-
-def _error_rows(use: str) -> list[int]:
-    """Rows of the Jacobian (V then ω) that the used columns of U0 constrain."""
-    return ([0, 1, 2] if "P" in use else []) + ([3, 4, 5] if set("sna") & set(use) else [])
-
-
-def _pose_error(T: np.ndarray, target: np.ndarray, use: str) -> np.ndarray:
-    """Position error and orientation error ``½ Σ (x × xd)`` over the used axes, frame 0."""
-    parts = []
-    if "P" in use:
-        parts.append(target[:3, 3] - T[:3, 3])
-    axes = [_COLUMNS[ch] for ch in use if ch != "P"]
-    if axes:
-        parts.append(0.5 * sum(np.cross(T[:3, c], target[:3, c]) for c in axes))
-    return np.concatenate(parts)
 
 
 # -- building the model ------------------------------------------------------------------
@@ -979,8 +846,7 @@ def _numeric_igm(robot: Robot, n: int, joints: tuple[int, ...], use: str) -> IGM
     fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(Model)}
     fields.update(name="igm", title=f"Inverse geometric model of {robot.name} (numeric: "
                   f"damped least squares on 0T{n})")
-    return IGMModel(**fields, joints=joints, method="numeric", frame=n, use=use,
-                    jacobian_model=jacobian(robot, n, 0, n))
+    return IGMModel(**fields, joints=joints, method="numeric", frame=n, use=use)
 
 
 def _solve_paul(robot: Robot, method: str, frames: list[int], variables: list[_Var],

@@ -8,7 +8,8 @@ going round the loop gives the identity (guide eq. 1.7)::
 (:func:`loop_constraints`).  These equations fix the passive and cut joint variables as
 functions of the active ones:
 
-- :func:`solve_loops` solves them numerically (damped Gauss–Newton from a start point) for
+- :class:`LoopResidual` evaluates them in numbers (compiled once), :func:`solve_loops` solves
+  them numerically (damped Gauss–Newton from a start point) for
   any loop;
 - :func:`loop_solution` gives them in closed form for planar loops (all joint axes
   parallel) with three unknown revolute joints — a parallelogram (SR400) gives linear
@@ -18,8 +19,9 @@ functions of the active ones:
 from __future__ import annotations
 
 import dataclasses
-from typing import Mapping, Sequence
+from typing import Any, Iterable, Mapping, Sequence
 
+import numpy as np
 import sympy
 
 from symoro.core.equations import EquationSystem, new_system
@@ -27,9 +29,11 @@ from symoro.core.frames import path_steps
 from symoro.core.model import Model
 from symoro.geometry.transforms import compose, transform_outputs
 from symoro.robot import Robot
+from symoro.runtime.result import ResultFunction
+from symoro.runtime.solve import levenberg_marquardt
 
 __all__ = ["loop_constraints", "loop_solution", "solve_loops", "LoopError",
-           "planar_loop"]
+           "LoopResidual", "unknown_names", "planar_loop"]
 
 
 class LoopError(ValueError):
@@ -70,6 +74,50 @@ def loop_constraints(robot: Robot) -> Model:
                           "k+BTk = I4").pruned()
 
 
+
+
+def unknown_names(robot: Robot) -> tuple[str, ...]:
+    """The variables the loop equations solve for: passive and cut joints, in joint order."""
+    return tuple(q.name for j in robot.passive_joints if (q := robot.frame(j).q) is not None)
+
+
+class LoopResidual:
+    """``k+BTk - I4`` of every loop, rows 1 to 3 flattened: 12 numbers per loop (eq. 1.7).
+
+    Parameters
+    ----------
+    robot : Robot
+    constants : mapping, optional
+        Values bound once (parameters, and the joint values that stay fixed).
+    variables : iterable of str, optional
+        The names given at each call (see :class:`~symoro.runtime.result.ResultFunction`).
+    model : Model, optional
+        ``loop_constraints(robot)``, when already built.
+
+    Calling it with joint values (arrays broadcast) gives an array of shape
+    ``broadcast + (12 · number of loops,)``, zero where every loop is closed.
+    """
+
+    def __init__(self, robot: Robot, constants: Mapping[Any, Any] | None = None, *,
+                 variables: Iterable[str] | None = None, model: Model | None = None) -> None:
+        self.model = model or loop_constraints(robot)
+        self.loops = len(robot.loops)
+        self.function = ResultFunction(self.model, constants, variables=variables,
+                                       where=f"{robot.name}: loop equations")
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        return self.function.variables
+
+    def __call__(self, values: Mapping[str, Any]) -> np.ndarray:
+        T = self.function(values)
+        shape = T.shape[:-2]
+        blocks = T.reshape(shape + (self.loops, 4, 4))[..., :3, :] - np.eye(4)[:3]
+        return blocks.reshape(shape + (12 * self.loops,))
+
+    def error(self, values: Mapping[str, Any]) -> float:
+        """The largest entry of ``|k+BTk - I4|`` over the loops (nan if not finite)."""
+        return float(np.max(np.abs(self(values))))
 
 
 def solve_loops(robot: Robot, active_values: Mapping[str, float],
@@ -115,9 +163,6 @@ def solve_loops(robot: Robot, active_values: Mapping[str, float],
     >>> round(solved["th8"], 9), round(solved["th3"] - (1.2 - 0.3 + 3.14159265358979/2), 9)
     (-0.9, 0.0)
     """
-    # why: symoro.numeric builds on the loop models of this module
-    from symoro.numeric.loops import LoopResidual, levenberg_marquardt, unknown_names
-
     _check_loops(robot)
     model = model or loop_constraints(robot)
     names = unknown_names(robot)

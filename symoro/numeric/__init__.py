@@ -2,7 +2,9 @@
 
 - :mod:`.kinematics` — :class:`FrameKinematics`, the world transforms of every frame;
 - :mod:`.loops` — :class:`LoopSolver`, the loop equations solved (closed form, then
-  Levenberg–Marquardt, then least squares), :class:`LoopResidual`, :func:`solve_loops`;
+  Levenberg–Marquardt, then least squares); with it, from the layers below,
+  :class:`~symoro.geometry.loops.LoopResidual` and
+  :func:`~symoro.runtime.solve.levenberg_marquardt`;
 - :mod:`.ik` — the numeric inverse geometric model (damped least squares) and the numeric
   evaluation of the closed-form IGM behind :meth:`IGMModel.solutions
   <symoro.geometry.igm.IGMModel.solutions>`;
@@ -26,12 +28,15 @@ import warnings
 from typing import Any
 
 from symoro import runtime as _runtime
+from symoro.geometry.loops import LoopResidual
+from symoro.numeric.ik import igm_solver
 from symoro.numeric.kinematics import FrameKinematics
-from symoro.numeric.loops import LoopResidual, LoopSolver, levenberg_marquardt
+from symoro.numeric.loops import LoopSolver
 from symoro.numeric.simulation import energies, simulate
 from symoro.numeric.trajectories import evaluate_along, quintic
+from symoro.runtime.solve import levenberg_marquardt
 
-__all__ = ["FrameKinematics", "LoopSolver", "LoopResidual", "levenberg_marquardt",
+__all__ = ["FrameKinematics", "igm_solver", "LoopSolver", "LoopResidual", "levenberg_marquardt",
            "quintic", "evaluate_along", "simulate", "energies"]
 
 _MOVED = ("CompiledModel", "compile_model", "CBatchModel", "CompilerError",

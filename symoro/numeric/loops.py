@@ -5,10 +5,12 @@ Going round a loop cut at joint k from its closing frame k+B gives the identity,
 (three rotation rows and the position) that fix the passive and cut joint variables once the
 active ones are known.  This module solves them with numbers, in one place:
 
-* :class:`LoopResidual` — ``k+BTk - I4`` (rows 1 to 3 of each loop) from the compiled
-  constraint model, with the parameters bound once; it broadcasts over arrays;
-* :func:`levenberg_marquardt` — damped Gauss–Newton with a central-difference Jacobian, which
-  either closes the loops (``"closed"``) or stops at a least-squares minimum;
+* :class:`~symoro.geometry.loops.LoopResidual` — ``k+BTk - I4`` (rows 1 to 3 of each loop)
+  from the compiled constraint model, with the parameters bound once; it broadcasts over
+  arrays;
+* :func:`~symoro.runtime.solve.levenberg_marquardt` — damped Gauss–Newton with a
+  central-difference Jacobian, which either closes the loops (``"closed"``) or stops at a
+  least-squares minimum;
 * :class:`LoopSolver` — what the viewer and the users of many configurations want: the
   closed form of :func:`symoro.geometry.loops.loop_solution` when it applies (the assembly
   branch nearest to the previous solution), else Levenberg–Marquardt from the previous
@@ -33,112 +35,20 @@ Examples
 from __future__ import annotations
 
 import itertools
-from typing import Any, Callable, Iterable, Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from symoro.core.model import Model
-from symoro.geometry.loops import LoopError, loop_constraints, loop_solution
+from symoro.geometry.loops import LoopError, LoopResidual, loop_solution, unknown_names
 from symoro.robot import Robot
 from symoro.runtime.result import ResultFunction
+from symoro.runtime.solve import levenberg_marquardt
 from symoro.runtime.values import names_to_values
 
-__all__ = ["LoopResidual", "LoopSolver", "levenberg_marquardt", "unknown_names"]
+__all__ = ["LoopSolver"]
 
 #: How far (max |k+BTk - I4| entry) a solution may be from closed and still count as closed.
 CLOSED = 1e-8
-
-
-def unknown_names(robot: Robot) -> tuple[str, ...]:
-    """The variables the loop equations solve for: passive and cut joints, in joint order."""
-    return tuple(q.name for j in robot.passive_joints if (q := robot.frame(j).q) is not None)
-
-
-class LoopResidual:
-    """``k+BTk - I4`` of every loop, rows 1 to 3 flattened: 12 numbers per loop (eq. 1.7).
-
-    Parameters
-    ----------
-    robot : Robot
-    constants : mapping, optional
-        Values bound once (parameters, and the joint values that stay fixed).
-    variables : iterable of str, optional
-        The names given at each call (see :class:`~symoro.runtime.result.ResultFunction`).
-    model : Model, optional
-        ``loop_constraints(robot)``, when already built.
-
-    Calling it with joint values (arrays broadcast) gives an array of shape
-    ``broadcast + (12 · number of loops,)``, zero where every loop is closed.
-    """
-
-    def __init__(self, robot: Robot, constants: Mapping[Any, Any] | None = None, *,
-                 variables: Iterable[str] | None = None, model: Model | None = None) -> None:
-        self.model = model or loop_constraints(robot)
-        self.loops = len(robot.loops)
-        self.function = ResultFunction(self.model, constants, variables=variables,
-                                       where=f"{robot.name}: loop equations")
-
-    @property
-    def variables(self) -> tuple[str, ...]:
-        return self.function.variables
-
-    def __call__(self, values: Mapping[str, Any]) -> np.ndarray:
-        T = self.function(values)
-        shape = T.shape[:-2]
-        blocks = T.reshape(shape + (self.loops, 4, 4))[..., :3, :] - np.eye(4)[:3]
-        return blocks.reshape(shape + (12 * self.loops,))
-
-    def error(self, values: Mapping[str, Any]) -> float:
-        """The largest entry of ``|k+BTk - I4|`` over the loops (nan if not finite)."""
-        return float(np.max(np.abs(self(values))))
-
-
-def levenberg_marquardt(residual: Callable[[np.ndarray], np.ndarray], x0: Sequence[float], *,
-                        tol: float = 1e-12, max_iterations: int = 100,
-                        ) -> tuple[np.ndarray, float, str]:
-    """Minimise ``|residual(x)|`` by damped Gauss–Newton steps (Levenberg–Marquardt).
-
-    The Jacobian is a central difference (step 1e-7); the damping λ of ``(JᵀJ + λI) δ = -Jᵀr``
-    falls tenfold after a step that lowers the residual and rises tenfold until one does.
-
-    Returns
-    -------
-    x, norm, outcome
-        The last point, ``|residual(x)|`` and why it stopped: ``"closed"`` (the norm is below
-        ``max(tol, 1e-10)``), ``"stuck"`` (no step lowers a residual that is not small: a
-        least-squares minimum, e.g. loops that cannot close) or ``"iterations"``.
-
-    >>> x, norm, outcome = levenberg_marquardt(lambda x: np.array([x[0] ** 2 - 2.0]), [1.0])
-    >>> round(float(x[0]), 12), outcome
-    (1.414213562373, 'closed')
-    >>> levenberg_marquardt(lambda x: np.array([x[0] ** 2 + 1.0]), [1.0])[2]
-    'stuck'
-    """
-    x = np.array(x0, dtype=float)
-    r = residual(x)
-    damping, stalled, h = 1e-3, False, 1e-7
-    identity = np.eye(len(x))
-    for _ in range(max_iterations):
-        norm = float(np.linalg.norm(r))
-        if norm < tol or stalled:
-            break
-        J = np.column_stack([(residual(x + h * e) - residual(x - h * e)) / (2 * h)
-                             for e in identity])
-        while True:
-            step = -np.linalg.solve(J.T @ J + damping * identity, J.T @ r)
-            r_new = residual(x + step)
-            if np.linalg.norm(r_new) < norm:
-                x, r = x + step, r_new
-                damping = max(damping / 10, 1e-15)
-                break
-            damping *= 10
-            if damping > 1e12 and norm < 1e-10:  # rounding: no step can do better
-                stalled = True
-                break
-            if damping > 1e12:
-                return x, norm, "stuck"
-    norm = float(np.linalg.norm(r))
-    return x, norm, "closed" if norm < max(tol, 1e-10) else "iterations"
 
 
 class LoopSolver:

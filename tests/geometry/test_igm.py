@@ -10,7 +10,7 @@ import sympy
 from mdh_reference import mdh_matrix, random_robot
 
 import symoro as sm
-from symoro.geometry.igm import IGMError, igm
+from symoro.geometry.igm import POSE_NAMES, IGMError, igm
 
 N_POSES = 120
 
@@ -188,7 +188,7 @@ def test_generated_c_returns_all_solutions(tmp_path):
     q = np.array([0.4, -0.8, 0.5, -1.0, 0.9, 2.0])
     T = _dgm(robot, values, q)
     numbers = dict(values)
-    numbers.update({f"{k}": T[r, c] for r, row in enumerate(sm.geometry.igm.POSE_NAMES)
+    numbers.update({f"{k}": T[r, c] for r, row in enumerate(POSE_NAMES)
                     for c, k in enumerate(row)})
     inputs = (ctypes.c_double * len(model.inputs))(*[numbers[s.name] for s in model.inputs])
     outputs = (ctypes.c_double * len(model.outputs))()
