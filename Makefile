@@ -25,11 +25,12 @@ test: lint
 	$(BIN)/python -m pytest --nbval notebooks --nbval-current-env -n 2 --dist loadfile \
 		--nbval-sanitize-with notebooks/nbval_sanitize.cfg -p no:cacheprovider -o addopts=""
 
-# ruff (pyflakes, pycodestyle, isort, bugbear, mccabe <= 12) and mypy (strict on the core,
-# the file formats and the robot description).
+# ruff (pyflakes, pycodestyle, isort, bugbear, mccabe <= 12), mypy (strict on the core,
+# the file formats and the robot description) and import-linter (the layers of pyproject.toml).
 lint: $(STAMP)
 	$(BIN)/ruff check symoro tests benchmarks examples
 	$(BIN)/mypy
+	$(BIN)/lint-imports
 
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest tests -m "not browser" -x -q

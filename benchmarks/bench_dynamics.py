@@ -382,20 +382,20 @@ def table_speed(model: sm.Model, calls: int, states: int) -> dict:
 
 
 VARIANTS = (
-    ("highspeed", "flexible IDM (qdd f, G r)", "flexible_idm"),
-    ("highspeed", "flexible DDM", "flexible_ddm"),
+    ("highspeed", "flexible IDM (qdd f, G r)", "idm"),
+    ("highspeed", "flexible DDM", "ddm"),
     ("highspeed", "rigid IDM (NE, eta = 0)", "rigid_idm"),
-    ("satellite", "floating IDM", "floating_idm"),
-    ("satellite", "floating DDM", "floating_ddm"),
-    ("satellite", "base wrench (NE to link 0)", "base_wrench"),
-    ("biped", "floating IDM", "floating_idm"),
-    ("biped", "floating DDM", "floating_ddm"),
-    ("biped", "base wrench (NE to link 0)", "base_wrench"),
-    ("mobile", "projected IDM (G^T G)", "mobile_idm"),
-    ("mobile", "DDM (Aa, Ha, LDL)", "mobile_ddm"),
+    ("satellite", "floating IDM", "idm"),
+    ("satellite", "floating DDM", "ddm"),
+    ("satellite", "base wrench (NE to link 0)", "idm_tree"),
+    ("biped", "floating IDM", "idm"),
+    ("biped", "floating DDM", "ddm"),
+    ("biped", "base wrench (NE to link 0)", "idm_tree"),
+    ("mobile", "projected IDM (G^T G)", "idm"),
+    ("mobile", "DDM (Aa, Ha, LDL)", "ddm"),
     ("mobile", "q = G qa, accelerations", "mobile_jacobian"),
-    ("mobilearm", "projected IDM (G^T G)", "mobile_idm"),
-    ("mobilearm", "DDM (Aa, Ha, LDL)", "mobile_ddm"),
+    ("mobilearm", "projected IDM (G^T G)", "idm"),
+    ("mobilearm", "DDM (Aa, Ha, LDL)", "ddm"),
     ("mobilearm", "q = G qa, accelerations", "mobile_jacobian"),
 )
 
@@ -403,6 +403,8 @@ VARIANTS = (
 def _builder(name: str):
     if name == "rigid_idm":
         return lambda robot: sm.idm(sm.rigid_robot(robot))
+    if name == "idm_tree":  # the base wrench for a given base motion
+        return lambda robot: sm.idm(robot, tree=True)
     return getattr(sm, name)
 
 
@@ -447,8 +449,8 @@ def table_floating_chains(sizes) -> list[dict]:
     rows = []
     for n in sizes:
         robot = floating_chain(n)
-        w_idm, c_idm, idm = timed_cpu(sm.floating_idm, robot)
-        w_ddm, c_ddm, ddm = timed_cpu(sm.floating_ddm, robot)
+        w_idm, c_idm, idm = timed_cpu(sm.idm, robot)
+        w_ddm, c_ddm, ddm = timed_cpu(sm.ddm, robot)
         fixed = sm.idm(chain(n)).ops()
         a, b = idm.ops(), ddm.ops()
         rows.append({"n": n, "idm": (w_idm, c_idm, a), "ddm": (w_ddm, c_ddm, b),

@@ -14,36 +14,23 @@ LaTeX, Python, C or Matlab and evaluates numerically.
 # codegen, runtime, numeric and models provide services to the layers below them (the Model's
 # printers and compilers, the IGM's solutions, the registry's dynamic models: symoro.services);
 # notebook is light: its widgets load on first use
-from symoro import codegen, models, notebook, numeric, robots, runtime  # noqa: F401
+from typing import Any
+
+from symoro import codegen, dynamics, models, notebook, numeric, robots, runtime  # noqa: F401
 from symoro.core.budget import Budget, BudgetError
 from symoro.core.model import Model
 from symoro.core.ops import OpCount, count_ops
 from symoro.dynamics import (
-                             base_wrench,
-                             ccg,
-                             closed_loop_ccg,
-                             closed_loop_ddm,
-                             closed_loop_idm,
-                             closed_loop_inertia_matrix,
-                             ddm,
-                             flexible_ddm,
-                             flexible_idm,
-                             floating_ccg,
-                             floating_ddm,
-                             floating_idm,
-                             floating_inertia_matrix,
-                             idm,
-                             inertia_matrix,
-                             lagrange,
-                             mobile_ccg,
-                             mobile_ddm,
-                             mobile_idm,
-                             mobile_inertia_matrix,
-                             mobile_jacobian,
-                             posture_kinematics,
-                             rigid_robot,
-                             wheel_constraints,
-                             wheels,
+    ccg,
+    ddm,
+    idm,
+    inertia_matrix,
+    lagrange,
+    mobile_jacobian,
+    posture_kinematics,
+    rigid_robot,
+    wheel_constraints,
+    wheels,
 )
 from symoro.geometry.igm import IGMError, IGMModel, igm
 from symoro.geometry.loops import loop_constraints, loop_solution, solve_loops
@@ -85,14 +72,17 @@ __all__ = [
     "jacobian", "jacobian_determinant", "singularities", "inverse_jacobian",
     "velocities", "accelerations", "jdot_qdot", "kinematic_constraints",
     "loop_constraints", "loop_solution", "solve_loops", "igm", "IGMModel", "IGMError",
-    "idm", "inertia_matrix", "ccg", "ddm",
-    "closed_loop_idm", "closed_loop_inertia_matrix", "closed_loop_ccg", "closed_loop_ddm",
-    "flexible_idm", "flexible_ddm", "rigid_robot",
-    "floating_idm", "floating_ddm", "base_wrench", "floating_inertia_matrix", "floating_ccg",
-    "wheels", "wheel_constraints", "mobile_jacobian", "posture_kinematics", "mobile_idm",
-    "mobile_ddm", "mobile_inertia_matrix", "mobile_ccg", "lagrange",
+    "idm", "inertia_matrix", "ccg", "ddm", "lagrange", "rigid_robot",
+    "wheels", "wheel_constraints", "mobile_jacobian", "posture_kinematics",
     "base_parameters", "BaseParameters", "numeric_base_parameters", "dim", "energy_model",
     "filtered_model", "identify", "IdentificationWarning", "excitation",
 ]
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> Any:
+    # the former doors of one structure (closed_loop_idm, floating_idm…): deprecated
+    if name in dynamics.DEPRECATED:
+        return getattr(dynamics, name)
+    raise AttributeError(f"module 'symoro' has no attribute {name!r}")

@@ -30,14 +30,21 @@ from __future__ import annotations
 import argparse
 import inspect
 import sys
+import warnings
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-import symoro as sm
+from symoro import deprecation, robots
 from symoro import models as registry
+from symoro.core.budget import BudgetError
 from symoro.identification import base_robot
+from symoro.io.expr import ExpressionError
+from symoro.io.par import ParError, load_par, save_par
+from symoro.io.urdf import UrdfError
+from symoro.io.urdf_mdh import load_urdf
 from symoro.models import MODELS
 from symoro.models import ModelSpec as ModelEntry
+from symoro.robot import RobotError
 
 __all__ = ["main", "MODELS", "ModelEntry", "LANGUAGES", "load_robot", "build_model"]
 
@@ -109,15 +116,16 @@ def load_robot(spec: str) -> Any:
     if suffix in (".par", ".urdf") or path.is_file():
         if not path.is_file():
             raise CliError(f"{spec}: no such file")
-        return sm.load_urdf(path) if suffix == ".urdf" else sm.load_par(path)
-    names = list(sm.robots.names())
+        return load_urdf(path) if suffix == ".urdf" else load_par(path)
+    names = list(robots.names())
     if spec not in names:
         raise CliError(f"unknown robot {spec!r}: not a .par or .urdf file nor a sample "
                        f"({', '.join(names)})")
-    return sm.robots.load(spec)
+    return robots.load(spec)
 
 
 def _entry(model: str) -> ModelEntry:
+    model = registry.ALIASES.get(model, (model, {}))[0]
     entry = MODELS.get(model)
     if entry is None:
         raise CliError(f"unknown model {model!r} (models: {', '.join(MODELS)}; "
@@ -126,7 +134,7 @@ def _entry(model: str) -> ModelEntry:
 
 
 def build_model(model: str, robot: Any, *, frames: Sequence[int] | None = None,
-                base_params: bool = False) -> Any:
+                base_params: bool = False, tree: bool = False) -> Any:
     """The model named ``model`` (a key of :data:`MODELS`) of ``robot``.
 
     Parameters
@@ -140,6 +148,9 @@ def build_model(model: str, robot: Any, *, frames: Sequence[int] | None = None,
         In base inertial parameters: the function's ``base`` option, or the model of the
         robot of base parameters.  Without it, the models that have a ``base`` option are
         given in the standard parameters.
+    tree : bool
+        ``--tree``: the model of the tree with every motion given (the equivalent tree of a
+        closed loop, the base wrench of a moving base: :mod:`symoro.dynamics.structure`).
 
     Returns
     -------
@@ -154,6 +165,17 @@ def build_model(model: str, robot: Any, *, frames: Sequence[int] | None = None,
     """
     entry = _entry(model)
     options: dict[str, Any] = {}
+    if model in registry.ALIASES:
+        new, implied = registry.ALIASES[model]
+        shown = " ".join([new, *(f"--{k}" for k in implied)])
+        deprecation.warn(f"the model name {model!r}", f"{shown!r} (the model follows the "
+                         f"robot's structure)")
+        options.update(implied)
+    if tree:
+        if "tree" not in {option.name for option in entry.options}:
+            with_tree = [k for k, e in MODELS.items() if any(o.name == "tree" for o in e.options)]
+            raise CliError(f"--tree applies to {', '.join(with_tree)}, not to {model!r}")
+        options["tree"] = True
     if base_params and entry.base is None:
         raise CliError("--base-params applies to dynamic models "
                        f"({', '.join(k for k, e in MODELS.items() if e.base)}), "
@@ -188,7 +210,7 @@ def _print_list(out: Any) -> None:
     for key, entry in MODELS.items():
         print(f"  {key.ljust(width)}  {entry.description}", file=out)
     print("Sample robots:", file=out)
-    print(f"  {', '.join(sm.robots.names())}", file=out)
+    print(f"  {', '.join(robots.names())}", file=out)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -207,6 +229,10 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--base-params", action="store_true",
                         help="dynamic and identification models in base inertial "
                              "parameters (else in the standard ones)")
+    parser.add_argument("--tree", action="store_true",
+                        help="dynamic models of the tree itself, every motion given: the "
+                             "equivalent tree of closed loops, the base wrench of a moving "
+                             "base")
     parser.add_argument("--no-prune", action="store_true",
                         help="keep the equations no output needs")
     parser.add_argument("--cse", action="store_true",
@@ -251,7 +277,15 @@ def _run(args: argparse.Namespace) -> int:
     if not entry.returns_model and (args.cse or args.no_prune):
         raise CliError(f"--cse and --no-prune apply to models, not to {entry.name!r}")
     robot = load_robot(args.robot)
-    model = build_model(args.model, robot, frames=args.frames, base_params=args.base_params)
+    if args.model in registry.ALIASES:
+        new, implied = registry.ALIASES[args.model]
+        print(f"symoro: the model name {args.model!r} is deprecated: use "
+              f"{' '.join([new, *(f'--{k}' for k in implied)])!r} (the model follows the "
+              "robot's structure)", file=sys.stderr)
+    with warnings.catch_warnings():  # said above, once, in the command's words
+        warnings.simplefilter("ignore", DeprecationWarning)
+        model = build_model(args.model, robot, frames=args.frames,
+                            base_params=args.base_params, tree=args.tree)
     if entry.returns_model:
         model = model if args.no_prune else model.pruned()
         model = model.cse() if args.cse else model
@@ -259,7 +293,7 @@ def _run(args: argparse.Namespace) -> int:
     else:  # the base parameters: a table, or the robot of base parameters as a .par
         summary = f"{len(model.parameters)} base parameters"
     if args.output and not entry.returns_model and args.output.lower().endswith(".par"):
-        _write(args.output, lambda path: sm.save_par(model.robot, path))
+        _write(args.output, lambda path: save_par(model.robot, path))
         summary += f", robot {model.robot.name}"
     else:
         text = _render(model, entry, args.lang, args.name)
@@ -277,8 +311,8 @@ def _user_errors() -> tuple[type[BaseException], ...]:
     """Exceptions that are the user's mistakes: a bad file, a bad table, a bad frame."""
     # ValueError: what symoro raises for a bad argument (RobotError, a frame that does not
     # exist); other exceptions are bugs and keep their traceback
-    return (CliError, OSError, ValueError, sm.ParError, sm.ExpressionError, sm.RobotError,
-            sm.UrdfError, sm.BudgetError)
+    return (CliError, OSError, ValueError, ParError, ExpressionError, RobotError, UrdfError,
+            BudgetError)
 
 
 def _one_line(error: BaseException) -> str:

@@ -44,7 +44,7 @@ DYNAMIC_MODELS = frozenset({"idm", "inm", "ccg", "ddm", "lag", "dim", "energy", 
 _BUILDERS = (geometry, kinematics, dynamics, identification)
 
 __all__ = ["ModelSpec", "Option", "Language", "MODELS", "LANGUAGES", "MENUS", "CALLS",
-           "BASE_ROBOT", "DYNAMIC_MODELS", "model_spec", "menu_entries",
+           "BASE_ROBOT", "DYNAMIC_MODELS", "ALIASES", "model_spec", "menu_entries",
            "dynamic_model_names"]
 
 #: How the command passes ``--frames`` to a model function: ``robot`` (no frames),
@@ -88,12 +88,17 @@ def _none(robot: Robot) -> Any:
     return None
 
 
+def _always(robot: Robot) -> bool:
+    return True
+
+
 @dataclass(frozen=True)
 class Option:
     """An option of a model function the menu offers (a keyword argument of the function).
 
     ``kind`` is ``"frame"`` (0..NF), ``"frame_or_world"`` (-1..NF), ``"choice"``
-    (``choices``) or ``"bool"``; ``default(robot)`` gives the initial value.
+    (``choices``) or ``"bool"``; ``default(robot)`` gives the initial value; the menu offers
+    the option for the robots of ``applies(robot)`` (e.g. ``world`` for a floating base).
     """
 
     name: str
@@ -101,10 +106,7 @@ class Option:
     kind: str
     default: Callable[[Robot], Any] = _none
     choices: tuple[Any, ...] = ()
-
-
-def _always(robot: Robot) -> bool:
-    return True
+    applies: Callable[[Robot], bool] = field(default=_always)
 
 
 @dataclass(frozen=True)
@@ -198,8 +200,8 @@ def _mobile(robot: Robot) -> bool:
     return bool(robot.is_mobile)
 
 
-def _moving_base(robot: Robot) -> bool:
-    return bool(robot.has_moving_base)
+def _constrained(robot: Robot) -> bool:  # the model is not that of the tree itself
+    return bool(robot.n_loops or robot.has_moving_base)
 
 
 def _fixed_base(robot: Robot) -> bool:
@@ -249,7 +251,11 @@ _FRAMES = (Option("i", "from frame i", "frame_or_world", _zero),
 _JAC = (Option("n", "frame n", "frame", _terminal),
         Option("i", "projection frame i", "frame_or_world", _middle),
         Option("j", "intermediate frame j", "frame", _after_middle))
-_WORLD = Option("world", "in the world frame", "bool", _true)
+_WORLD = Option("world", "in the world frame", "bool", _true, applies=_floating)
+_REFERENCE = Option("reference", "reference joints", "bool", _false, applies=_flexible)
+_TREE = Option("tree", "the tree, every motion given", "bool", _false,
+               applies=_constrained)
+_TREE_LOOPS = Option("tree", "the equivalent tree", "bool", _false, applies=_loops)
 _FRICTION_ROTOR = (Option("friction", "friction FS, FV", "bool", _true),
                    Option("rotor", "rotor inertia IA", "bool", _true))
 _TEXT = ("text", "latex")
@@ -308,73 +314,22 @@ _ALL: tuple[ModelSpec, ...] = (
     ModelSpec("posture", "posture_kinematics", "posture (x, y, theta) kinematics of a "
               "mobile robot", menu="Kinematic", label="Posture kinematics (mobile robot)",
               applies=_mobile, model_name="mobile"),
-    # Dynamic (guide §5.7; seed §IV)
-    ModelSpec("idm", "idm", "inverse dynamic model (Newton-Euler)", base="base",
-              menu="Dynamic", label="Inverse dynamic model (Newton-Euler)"),
-    ModelSpec("inm", "inertia_matrix", "inertia matrix A", base=BASE_ROBOT,
-              menu="Dynamic", label="Inertia matrix"),
-    ModelSpec("ccg", "ccg", "centrifugal, Coriolis and gravity torques H", base=BASE_ROBOT,
-              menu="Dynamic", label="Centrifugal, Coriolis & gravity torques"),
-    ModelSpec("ddm", "ddm", "direct dynamic model", base=BASE_ROBOT,
-              menu="Dynamic", label="Direct dynamic model"),
+    # Dynamic (guide §5.7; paper §IV): one door per model, for every structure
+    # (symoro.dynamics.structure states the rule; the options it does not apply to are hidden)
+    ModelSpec("idm", "idm", "inverse dynamic model (Newton-Euler; loops: the active joints, "
+              "floating base: with the base acceleration, mobile: the actuated joints)",
+              base="base", menu="Dynamic", label="Inverse dynamic model (Newton-Euler)",
+              options=(_TREE, _WORLD, _REFERENCE)),
+    ModelSpec("inm", "inertia_matrix", "inertia matrix A", base="base", menu="Dynamic",
+              label="Inertia matrix", options=(_TREE,)),
+    ModelSpec("ccg", "ccg", "centrifugal, Coriolis and gravity torques H", base="base",
+              menu="Dynamic", label="Centrifugal, Coriolis & gravity torques",
+              options=(_TREE,)),
+    ModelSpec("ddm", "ddm", "direct dynamic model", base="base", menu="Dynamic",
+              label="Direct dynamic model", options=(_TREE_LOOPS, _WORLD, _REFERENCE)),
     ModelSpec("lag", "lagrange", "Lagrange model: A, the Christoffel form of C, and Q",
               base=BASE_ROBOT, menu="Dynamic",
               label="Lagrange model (A, C, Q)", applies=_fixed_base),
-    ModelSpec("clidm", "closed_loop_idm", "inverse dynamic model on the active joints "
-              "(loops)", base=BASE_ROBOT, menu="Dynamic",
-              label="Inverse dynamic model on the active joints (loops)", applies=_loops,
-              model_name="idm"),
-    ModelSpec("clinm", "closed_loop_inertia_matrix", "inertia matrix on the active joints "
-              "(loops)", base=BASE_ROBOT, menu="Dynamic",
-              label="Inertia matrix on the active joints (loops)", applies=_loops,
-              model_name="inm"),
-    ModelSpec("clccg", "closed_loop_ccg", "centrifugal, Coriolis and gravity torques on the "
-              "active joints (loops)", base=BASE_ROBOT, menu="Dynamic",
-              label="Centrifugal, Coriolis & gravity torques on the active joints (loops)",
-              applies=_loops, model_name="ccg"),
-    ModelSpec("clddm", "closed_loop_ddm", "direct dynamic model on the active joints "
-              "(loops)", base=BASE_ROBOT, menu="Dynamic",
-              label="Direct dynamic model on the active joints (loops)", applies=_loops,
-              model_name="ddm"),
-    ModelSpec("flidm", "flexible_idm", "inverse dynamic model with flexible joints",
-              menu="Dynamic", label="Inverse dynamic model (flexible joints)",
-              options=(Option("reference", "reference joints", "bool", _false), _WORLD),
-              applies=_flexible, model_name="idm"),
-    ModelSpec("flddm", "flexible_ddm", "direct dynamic model with flexible joints",
-              menu="Dynamic", label="Direct dynamic model (flexible joints)",
-              options=(Option("reference", "reference joints", "bool", _false), _WORLD),
-              applies=_flexible, model_name="ddm"),
-    ModelSpec("fidm", "floating_idm", "inverse dynamic model of a floating base (base "
-              "acceleration and torques)", menu="Dynamic",
-              label="Inverse dynamic model (floating base)", options=(_WORLD,),
-              applies=_floating, model_name="idm"),
-    ModelSpec("fddm", "floating_ddm", "direct dynamic model of a floating base",
-              menu="Dynamic", label="Direct dynamic model (floating base)",
-              options=(_WORLD,), applies=_floating, model_name="ddm"),
-    ModelSpec("bwr", "base_wrench", "base wrench and joint torques for a given base motion",
-              menu="Dynamic", label="Base wrench (moving base)",
-              applies=_moving_base, model_name="idm"),
-    ModelSpec("finm", "floating_inertia_matrix", "inertia matrix of the robot with its base",
-              menu="Dynamic", label="Inertia matrix with the base",
-              applies=_moving_base, model_name="inm"),
-    ModelSpec("fccg", "floating_ccg", "centrifugal, Coriolis and gravity terms with the "
-              "base", menu="Dynamic",
-              label="Centrifugal, Coriolis & gravity terms with the base",
-              applies=_moving_base, model_name="ccg"),
-    ModelSpec("midm", "mobile_idm", "inverse dynamic model of a wheeled mobile robot "
-              "(actuated joints)", menu="Dynamic",
-              label="Inverse dynamic model (mobile robot)", applies=_mobile,
-              model_name="idm"),
-    ModelSpec("mddm", "mobile_ddm", "direct dynamic model of a wheeled mobile robot",
-              menu="Dynamic", label="Direct dynamic model (mobile robot)",
-              applies=_mobile, model_name="ddm"),
-    ModelSpec("minm", "mobile_inertia_matrix", "inertia matrix of a wheeled mobile robot "
-              "(actuated joints)", menu="Dynamic",
-              label="Inertia matrix (mobile robot)", applies=_mobile, model_name="inm"),
-    ModelSpec("mccg", "mobile_ccg", "centrifugal, Coriolis and gravity torques of a wheeled "
-              "mobile robot", menu="Dynamic",
-              label="Centrifugal, Coriolis & gravity torques (mobile robot)",
-              applies=_mobile, model_name="ccg"),
     # Identification (guide §5.8)
     ModelSpec("base", "base_parameters", "base inertial parameters and their regrouping "
               "relations (-o FILE.par: the robot)", menu="Identification",
@@ -393,6 +348,17 @@ _ALL: tuple[ModelSpec, ...] = (
               menu="Identification", label="Filtered identification model",
               options=_FRICTION_ROTOR, applies=_fixed_base),
 )
+
+#: The command's former names of the models of one structure (deprecated, out of the menus
+#: and of ``symoro list``): the door and the options that give the same model.
+ALIASES: Mapping[str, tuple[str, Mapping[str, Any]]] = MappingProxyType({
+    **{old: (new, {}) for old, new in (
+        ("clidm", "idm"), ("clinm", "inm"), ("clccg", "ccg"), ("clddm", "ddm"),
+        ("flidm", "idm"), ("flddm", "ddm"), ("fidm", "idm"), ("fddm", "ddm"),
+        ("midm", "idm"), ("mddm", "ddm"), ("minm", "inm"), ("mccg", "ccg"))},
+    "bwr": ("idm", {"tree": True}), "finm": ("inm", {"tree": True}),
+    "fccg": ("ccg", {"tree": True}),
+})
 
 #: Every model, by :attr:`ModelSpec.name`, in the order of the menus.
 MODELS: Mapping[str, ModelSpec] = MappingProxyType({spec.name: spec for spec in _ALL})

@@ -12,9 +12,10 @@ import sys
 
 CODE = """
 import symoro as sm
+from symoro.dynamics.closed_loop import closed_loop_ddm
 print(sm.kinematic_constraints(sm.robots.load("akr3000")).to_text())
 print(sm.igm(sm.robots.load("rx90")).to_text())
-print(sm.closed_loop_ddm(sm.robots.load("sr400")).to_text())
+print(closed_loop_ddm(sm.robots.load("sr400")).to_text())
 """
 
 

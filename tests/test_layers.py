@@ -4,9 +4,8 @@ import ast
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[1] / "symoro"
-# symoro/__init__.py offers ``sm.notebook`` (lazy) on purpose.
-NOT_YET = {"__init__.py"}
-WHY_NOT_YET: set[str] = set()
+SUBMODULES = {p.stem if p.suffix else p.name for p in PACKAGE.iterdir()
+              if (p.suffix == ".py" and p.stem != "__init__") or (p / "__init__.py").exists()}
 
 
 def _modules(*folders):
@@ -14,47 +13,124 @@ def _modules(*folders):
         yield from sorted((PACKAGE / folder).rglob("*.py"))
 
 
-def _imports(path):
-    """(module imported, line, inside a function?) for every import of ``path``."""
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    functions = {id(n) for f in ast.walk(tree)
-                 if isinstance(f, (ast.FunctionDef, ast.AsyncFunctionDef)) for n in ast.walk(f)}
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
+def _module_of(path):
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _hidden_imports(source):
+    """(line, what) for the imports of symoro that import-linter cannot see or that go
+    through the facade: ``import_module("symoro…")``/``__import__``, ``import symoro``, and
+    ``from symoro import name`` of a name that is not a subpackage or module."""
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Call):
+            func = node.func
+            name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", "")
+            if name in ("import_module", "__import__") and node.args:
+                target = node.args[0]
+                if not isinstance(target, ast.Constant) or str(target.value).startswith("symoro"):
+                    yield node.lineno, f"{name}({ast.unparse(target)})"
+        elif isinstance(node, ast.Import):
             for alias in node.names:
-                yield alias.name, node.lineno, id(node) in functions
-        elif isinstance(node, ast.ImportFrom) and node.module:
-            yield node.module, node.lineno, id(node) in functions
+                if alias.name == "symoro":
+                    yield node.lineno, "import symoro (the facade)"
+        elif isinstance(node, ast.ImportFrom) and node.module == "symoro" and not node.level:
+            for alias in node.names:
+                if alias.name not in SUBMODULES:
+                    yield node.lineno, f"from symoro import {alias.name} (the facade)"
 
 
-def test_lower_layers_never_import_the_notebook_layer():
-    offenders = []
-    for path in _modules():
-        relative = path.relative_to(PACKAGE)
-        if relative.parts[0] == "notebook" or str(relative) in NOT_YET:
-            continue
-        offenders += [f"{relative}:{line} imports {name}"
-                      for name, line, _ in _imports(path) if name.startswith("symoro.notebook")]
-    assert offenders == []
+def test_nothing_inside_imports_the_facade_or_imports_dynamically():
+    """The layers of pyproject.toml are checked by import-linter (make lint); what it cannot
+    see is checked here: a dynamic import, or the facade symoro/__init__.py, which imports
+    every layer, used from inside the package."""
+    found = [f"{path.relative_to(PACKAGE)}:{line}: {what}" for path in _modules()
+             if path != PACKAGE / "__init__.py"
+             for line, what in _hidden_imports(path.read_text(encoding="utf-8"))]
+    assert found == []
 
 
-def test_function_level_imports_say_why():
-    """An import inside a function breaks a cycle or loads an optional dependency: it says
-    which, in a ``# why: ...`` comment on its line or above its block of imports."""
-    unexplained = []
-    for path in _modules():
-        relative = path.relative_to(PACKAGE).as_posix()
-        if relative in WHY_NOT_YET:
-            continue
-        lines = path.read_text(encoding="utf-8").splitlines()
-        for name, line, inside in _imports(path):
-            first = line - 1  # the first line of the run of imports this one belongs to
-            while first >= 1 and lines[first - 1].strip().startswith(("import ", "from ")):
-                first -= 1
-            above = lines[first - 1].strip() if first >= 1 else ""
-            if inside and "# why: " not in lines[line - 1] and not above.startswith("# why: "):
-                unexplained.append(f"{relative}:{line} imports {name}")
-    assert unexplained == []
+def test_the_hidden_import_check_finds_them():
+    source = ("import importlib\n"
+              "import symoro as sm\n"
+              "from symoro import dynamics, idm\n"
+              "f = importlib.import_module('symoro')\n"
+              "g = __import__(name)\n")
+    assert [line for line, _ in _hidden_imports(source)] == [2, 3, 4, 5]
+
+
+def _graph():
+    """Every import between the files of symoro/ (function-level, TYPE_CHECKING and
+    ``import_module`` ones included), as ``{module: {module imported}}``."""
+    modules = {_module_of(path): path for path in _modules()}
+
+    def resolve(name):
+        while name and name not in modules:
+            name = name.rpartition(".")[0]
+        return name
+
+    graph = {}
+    for module, path in modules.items():
+        package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+        targets = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                targets |= {alias.name for alias in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                base = package.split(".")[: len(package.split(".")) - node.level + 1] \
+                    if node.level else []
+                origin = ".".join(base + ([node.module] if node.module else []))
+                for alias in node.names:
+                    # ``from pkg import submodule`` imports the submodule (and runs pkg's
+                    # __init__, which is pkg's business); ``from pkg import name`` uses pkg.
+                    full = f"{origin}.{alias.name}"
+                    targets.add(full if full in modules else origin)
+            elif (isinstance(node, ast.Call) and node.args
+                  and isinstance(node.args[0], ast.Constant)
+                  and getattr(node.func, "attr", getattr(node.func, "id", "")) == "import_module"):
+                targets.add(str(node.args[0].value))
+        graph[module] = {resolve(t) for t in targets if t.startswith("symoro")} - {module, ""}
+    return graph
+
+
+def _cycles(graph):
+    """The strongly connected components of more than one module (Tarjan)."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                out.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_import_cycle_between_the_files_of_symoro():
+    """No file reaches itself again through imports, whatever their place in the file."""
+    assert _cycles(_graph()) == []
+
+
+def test_the_cycle_check_finds_one():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
 
 
 def _package(module):

@@ -93,15 +93,23 @@ def test_the_menu_has_an_identification_group():
     assert 'download="Planar2R_base.txt"' in widget._download.value
 
 
-def test_menu_entries_follow_the_robot():
-    """Entries of loops, moving bases and flexible joints appear for those robots only."""
-    def labels(name):
+def test_menu_options_follow_the_robot():
+    """One entry per model for every robot; the options that apply to its structure only."""
+    def menu_of(name, label="Inverse dynamic model (Newton-Euler)"):
         widget = menu.ModelMenu(sm.robots.load(name))
-        widget._menu.value = "Dynamic"
-        return [label for label, _ in widget._entry.options]
+        widget.select("Dynamic", label)
+        return [label for label, _ in widget._entry.options], set(widget.options)
 
-    assert "Inverse dynamic model (floating base)" in labels("satellite")
-    assert "Inverse dynamic model (floating base)" not in labels("planar2r")
-    assert "Inverse dynamic model on the active joints (loops)" in labels("sr400")
-    assert "Inverse dynamic model (mobile robot)" in labels("mobile")
-    assert "Inverse dynamic model (flexible joints)" in labels("highspeed")
+    for name in ("planar2r", "sr400", "satellite", "mobile", "highspeed"):
+        labels, _ = menu_of(name)
+        assert labels[:4] == ["Inverse dynamic model (Newton-Euler)", "Inertia matrix",
+                              "Centrifugal, Coriolis & gravity torques",
+                              "Direct dynamic model"], name
+    assert menu_of("planar2r")[1] == {"base"}
+    assert menu_of("sr400")[1] == {"base", "tree"}
+    assert menu_of("satellite")[1] == {"base", "tree", "world"}
+    assert menu_of("mobile")[1] == {"base", "tree"}
+    assert menu_of("highspeed")[1] == {"base", "reference"}
+    assert "tree" not in menu_of("mobile", "Direct dynamic model")[1]  # no other DDM there
+
+

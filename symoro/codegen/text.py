@@ -29,14 +29,14 @@ j  a(j)  sigma  mu  gamma  b  alpha  d  theta  r
 
 from __future__ import annotations
 
-import warnings
-from typing import TYPE_CHECKING, Any, Iterable, Sequence
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 import sympy
 from sympy.printing.str import StrPrinter
 
 from symoro import services
 from symoro.codegen.names import float_literal
+from symoro.deprecation import module_getattr
 from symoro.robot import BASE_MOTION_FIELDS, Robot
 
 if TYPE_CHECKING:
@@ -168,9 +168,7 @@ def print_model(model: "Model", *, tables: bool = True) -> str:
     return "\n".join(lines) + "\n"
 
 
-def __getattr__(name: str) -> Any:
-    if name == "DYNAMIC_MODELS":  # deprecated: the registry holds it
-        warnings.warn("symoro.codegen.text.DYNAMIC_MODELS is deprecated: use "
-                      "symoro.models.dynamic_model_names()", DeprecationWarning, stacklevel=2)
-        return services.lookup("models.dynamic")()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+# deprecated: the registry holds the list of dynamic models
+__getattr__ = module_getattr("symoro.codegen.text", {
+    "DYNAMIC_MODELS": (lambda: services.lookup("models.dynamic")(),
+                       "symoro.models.dynamic_model_names()")})

@@ -44,6 +44,8 @@ import sympy
 
 from symoro.core.equations import EquationSystem, new_system
 from symoro.core.model import Model
+from symoro.deprecation import module_getattr
+from symoro.dynamics import inertia
 from symoro.dynamics.inertia import inertia_entries
 from symoro.dynamics.newton_euler import NewtonEuler
 from symoro.dynamics.tree import check_fixed_base
@@ -51,8 +53,13 @@ from symoro.kinematics.constraints import kinematic_constraints
 from symoro.robot import Robot, indexed_name
 
 __all__ = ["closed_loop_idm", "closed_loop_ccg", "closed_loop_inertia_matrix",
-           "closed_loop_ddm", "tree_jacobian", "solve_symmetric", "project",
+           "closed_loop_ddm", "tree_jacobian", "project",
            "projected_inertia"]
+
+# moved in 0.2 to the composite-link module, which the other models use too
+__getattr__ = module_getattr("symoro.dynamics.closed_loop", {
+    "solve_symmetric": (lambda: inertia.solve_symmetric, "symoro.dynamics.inertia.solve_symmetric"),
+})
 
 
 def _constraints(robot: Robot) -> Model:
@@ -219,46 +226,6 @@ def closed_loop_inertia_matrix(robot: Robot) -> Model:
                      ckel, es, Ac)
 
 
-def solve_symmetric(es: EquationSystem, A: sympy.Matrix, b: Sequence[sympy.Expr],
-                    names: Sequence[str], tag: str = "", *,
-                    output: bool = True) -> list[sympy.Expr]:
-    """``x`` with ``A x = b`` for a symmetric positive definite A, by LDLᵀ, customised.
-
-    ``A = L D Lᵀ`` (L unit lower triangular) with ``LDij = Lij Dj`` kept::
-
-        Dj = Ajj − Σk<j LDjk Ljk,   Lij = (Aij − Σk<j Lik LDjk) / Dj
-        y = L⁻¹ b,  z = y / D,  x = L⁻ᵀ z
-
-    The unknowns are named ``names`` and declared outputs (plain intermediate variables
-    without ``output``); the factors are ``LDL..``, ``DL..`` (``JDLj = 1/Dj``).  Exact zeros
-    of A (joints that do not couple) vanish.
-    """
-    n = A.rows
-    zero = sympy.Integer(0)
-    L = sympy.zeros(n, n)
-    LD = sympy.zeros(n, n)
-    D: list[sympy.Expr] = []
-    inv: list[sympy.Expr] = []
-    for j in range(n):
-        for k in range(j):
-            LD[j, k] = es.assign(es.name(f"LDL{tag}", j + 1, k + 1), L[j, k] * D[k])
-        D.append(es.assign(es.name(f"DL{tag}", j + 1),
-                           A[j, j] - sum((LD[j, k] * L[j, k] for k in range(j)), zero)))
-        inv.append(es.assign(es.name(f"JDL{tag}", j + 1), 1 / D[j]))
-        for i in range(j + 1, n):
-            value = A[i, j] - sum((L[i, k] * LD[j, k] for k in range(j)), zero)
-            L[i, j] = es.assign(es.name(f"LL{tag}", i + 1, j + 1), value * inv[j])
-    y: list[sympy.Expr] = []
-    for i in range(n):
-        y.append(es.assign(es.name(f"YL{tag}", i + 1),
-                           b[i] - sum((L[i, k] * y[k] for k in range(i)), zero)))
-    x: list[sympy.Expr] = [zero] * n
-    for i in reversed(range(n)):
-        value = y[i] * inv[i] - sum((L[k, i] * x[k] for k in range(i + 1, n)), zero)
-        x[i] = es.output(names[i], value) if output else es.assign(names[i], value)
-    return x
-
-
 def closed_loop_ddm(robot: Robot) -> Model:
     """Accelerations of the active joints, ``q̈a = Ac⁻¹ (Γa − Hc)`` (guide §4.4).
 
@@ -278,7 +245,7 @@ def closed_loop_ddm(robot: Robot) -> Model:
     Ac = _loop_inertia(es, still, G, "AC", output=False)
     rhs = [es.assign(es.name("GH", a), robot.joint(a).GAM - h)
            for a, h in zip(active, H, strict=True)]
-    x = solve_symmetric(es, Ac, rhs, names)
+    x = inertia.solve_symmetric(es, Ac, rhs, names)
     es.sort_outputs(names)
     return replace(_assemble("ddm", f"Direct dynamic model of the closed loops of "
                              f"{robot.name}", still, ckel, es, sympy.Matrix(x)), robot=robot)

@@ -54,14 +54,25 @@ import sympy
 from symoro.core.equations import EquationSystem, new_system
 from symoro.core.frames import cross, skew
 from symoro.core.model import Model
-from symoro.dynamics.closed_loop import closed_loop_ddm, solve_symmetric
-from symoro.dynamics.inertia import CompositeLink, composite_link, rotate_symmetric, transfer
-from symoro.dynamics.tree import tree_children, tree_links, variant_model
+from symoro.deprecation import module_getattr
+from symoro.dynamics.inertia import (
+    CompositeLink,
+    composite_link,
+    rotate_symmetric,
+    solve_symmetric,
+    transfer,
+)
+from symoro.dynamics.tree import tree_children, tree_links
 from symoro.kinematics.recursion import LinkRecursion
 from symoro.robot import Robot, indexed_name
 
-__all__ = ["ddm", "DirectDynamics", "spatial_inertia", "solve_rigid_body",
+__all__ = ["tree_ddm", "DirectDynamics", "spatial_inertia", "solve_rigid_body",
            "SingularInertiaError"]
+
+# renamed in 0.2 (the doors of every structure are symoro.dynamics.structure's)
+__getattr__ = module_getattr("symoro.dynamics.direct", {
+    "ddm": (lambda: tree_ddm, "symoro.ddm (any structure; direct.tree_ddm: the tree's)"),
+})
 
 _PAIRS = {"z": (0, 1), "x": (1, 2)}
 
@@ -470,48 +481,12 @@ class DirectDynamics:
         return self.qdd
 
 
-def ddm(robot: Robot, *, tree: bool = False) -> Model:
-    """The direct dynamic model q̈ = f(q, q̇, Γ) by the recursive algorithm [ddm].
+def tree_ddm(robot: Robot) -> Model:
+    """q̈ of the tree (links 1..NL) by the recursive algorithm (guide Appendix 4.4).
 
-    Guide Appendix 4.4 and §5.7.5: no inertia matrix is formed or inverted.  The inputs are
-    the joint positions, velocities ``QPj`` and torques ``GAMj``; friction ``FS``, ``FV``, the
-    rotor inertia ``IA``, the external wrenches ``FX..CZ``, gravity and the base motion
-    ``W0``, ``WP0``, ``VP0`` are taken into account.  For a closed-loop robot this is
-    :func:`symoro.dynamics.closed_loop.closed_loop_ddm` (accelerations of the active joints),
-    unless ``tree``.
-
-    Parameters
-    ----------
-    robot : Robot
-    tree : bool
-        For a closed-loop robot, the model of the equivalent tree (links 1..NL) instead of
-        the model projected on the active joints.
-
-    Returns
-    -------
-    Model
-        Outputs ``QDPj`` for each moving joint (frame order), ``result`` their column
-        (an empty 0 × 0 matrix for a robot of no moving joint, all frames fixed).
-
-    Raises
-    ------
-    SingularInertiaError
-        When a joint moves no inertia, symbolically (zero mass and inertia beyond it and no
-        rotor inertia ``IA``): the model would divide by zero.  The message names the joint.
-
-    Examples
-    --------
-    >>> import symoro as sm
-    >>> robot = sm.Robot.serial(2, d=[0, 1])
-    >>> model = sm.ddm(robot)
-    >>> [s.name for s in model.outputs]
-    ['QDP1', 'QDP2']
+    The fixed-base model of :func:`symoro.dynamics.structure.ddm`; for a closed-loop robot
+    the model of its equivalent tree.
     """
-    special = variant_model(robot, "ddm", tree)
-    if special is not None:
-        return special
-    if robot.n_loops and not tree:
-        return closed_loop_ddm(robot)
     joints = robot.moving_joints
     names = {j: indexed_name("QDP", j, wide=robot.wide) for j in joints}
     es = new_system(robot, outputs=tuple(names.values()))

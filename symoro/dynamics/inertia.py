@@ -46,16 +46,26 @@ A12 = AN2_31
 
 from __future__ import annotations
 
+from typing import Sequence
+
 import sympy
 
 from symoro.core.equations import EquationSystem, new_system
 from symoro.core.frames import FrameGeometry, cross, skew
 from symoro.core.model import Model
-from symoro.dynamics.tree import tree_children, tree_links, variant_model
+from symoro.deprecation import module_getattr
+from symoro.dynamics.tree import tree_children, tree_links
 from symoro.robot import Robot, indexed_name
 
-__all__ = ["inertia_matrix", "inertia_entries", "CompositeLink", "composite_links",
-           "composite_link", "rotate_symmetric", "transfer", "BASE_COORDINATES"]
+__all__ = ["tree_inertia_matrix", "solve_symmetric", "inertia_entries", "CompositeLink",
+           "composite_links", "composite_link", "rotate_symmetric", "transfer", "BASE_COORDINATES"]
+
+# renamed in 0.2 (the doors of every structure are symoro.dynamics.structure's)
+__getattr__ = module_getattr("symoro.dynamics.inertia", {
+    "inertia_matrix": (lambda: tree_inertia_matrix,
+                       "symoro.inertia_matrix (any structure; inertia.tree_inertia_matrix: "
+                       "the tree's)"),
+})
 
 #: The six coordinates of a moving base: the velocity of O0 then ω0, in frame 0.
 BASE_COORDINATES = ("vx", "vy", "vz", "wx", "wy", "wz")
@@ -239,47 +249,55 @@ def inertia_entries(es: EquationSystem, robot: Robot, prefix: str = "A", *,
     return A
 
 
-def inertia_matrix(robot: Robot, *, tree: bool = False) -> Model:
-    """The inertia matrix A(q) of the tree by composite links [inm] (guide §3.6.1).
+def tree_inertia_matrix(robot: Robot) -> Model:
+    """A(q) of the tree (links 1..NL) by composite links (guide §3.6.1), ``Ajj += IAj``.
 
-    The rotor inertias are on the diagonal (``Ajj += IAj``).  For a closed-loop robot this is
-    the matrix projected on the active joints, :func:`symoro.dynamics.closed_loop.
-    closed_loop_inertia_matrix` (guide eq. 4.48), unless ``tree`` asks for the matrix of the
-    equivalent tree (guide §5.7.3).
-
-    Parameters
-    ----------
-    robot : Robot
-    tree : bool
-        For a closed-loop robot, the model of the equivalent tree (links 1..NL) instead of
-        the model projected on the active joints.
-
-    Returns
-    -------
-    Model
-        Outputs ``Aij`` for i ≤ j (joint numbers), ``result`` the symmetric n×n matrix over
-        the moving joints in frame order (zeros where joint i is not on the path of joint j).
-
-    Examples
-    --------
-    >>> import symoro as sm
-    >>> robot = sm.Robot.serial(2, sigma=[1, 0])
-    >>> model = sm.inertia_matrix(robot)
-    >>> A = model.numeric({s.name: 1.0 for s in model.inputs})
-    >>> bool((A == A.T).all())
-    True
+    The fixed-base model of :func:`symoro.dynamics.structure.inertia_matrix`; for a
+    closed-loop robot the matrix of its equivalent tree.
     """
-    special = variant_model(robot, "inm", tree)
-    if special is not None:
-        return special
-    if robot.n_loops and not tree:
-        # why: closed_loop imports this module (a cycle at import time)
-        from symoro.dynamics.closed_loop import closed_loop_inertia_matrix
-
-        return closed_loop_inertia_matrix(robot)
     joints = robot.moving_joints
     names = tuple(indexed_name("A", i, j, wide=robot.wide) for i in joints for j in joints)
     es = new_system(robot, outputs=names)
     A = inertia_entries(es, robot)
     return es.model("inm", A, robot=robot,
                     title=f"Inertia matrix of {robot.name}").pruned()
+
+
+def solve_symmetric(es: EquationSystem, A: sympy.Matrix, b: Sequence[sympy.Expr],
+                    names: Sequence[str], tag: str = "", *,
+                    output: bool = True) -> list[sympy.Expr]:
+    """``x`` with ``A x = b`` for a symmetric positive definite A, by LDLᵀ, customised.
+
+    ``A = L D Lᵀ`` (L unit lower triangular) with ``LDij = Lij Dj`` kept::
+
+        Dj = Ajj − Σk<j LDjk Ljk,   Lij = (Aij − Σk<j Lik LDjk) / Dj
+        y = L⁻¹ b,  z = y / D,  x = L⁻ᵀ z
+
+    The unknowns are named ``names`` and declared outputs (plain intermediate variables
+    without ``output``); the factors are ``LDL..``, ``DL..`` (``JDLj = 1/Dj``).  Exact zeros
+    of A (joints that do not couple) vanish.
+    """
+    n = A.rows
+    zero = sympy.Integer(0)
+    L = sympy.zeros(n, n)
+    LD = sympy.zeros(n, n)
+    D: list[sympy.Expr] = []
+    inv: list[sympy.Expr] = []
+    for j in range(n):
+        for k in range(j):
+            LD[j, k] = es.assign(es.name(f"LDL{tag}", j + 1, k + 1), L[j, k] * D[k])
+        D.append(es.assign(es.name(f"DL{tag}", j + 1),
+                           A[j, j] - sum((LD[j, k] * L[j, k] for k in range(j)), zero)))
+        inv.append(es.assign(es.name(f"JDL{tag}", j + 1), 1 / D[j]))
+        for i in range(j + 1, n):
+            value = A[i, j] - sum((L[i, k] * LD[j, k] for k in range(j)), zero)
+            L[i, j] = es.assign(es.name(f"LL{tag}", i + 1, j + 1), value * inv[j])
+    y: list[sympy.Expr] = []
+    for i in range(n):
+        y.append(es.assign(es.name(f"YL{tag}", i + 1),
+                           b[i] - sum((L[i, k] * y[k] for k in range(i)), zero)))
+    x: list[sympy.Expr] = [zero] * n
+    for i in reversed(range(n)):
+        value = y[i] * inv[i] - sum((L[k, i] * x[k] for k in range(i + 1, n)), zero)
+        x[i] = es.output(names[i], value) if output else es.assign(names[i], value)
+    return x

@@ -60,9 +60,9 @@ import sympy
 from symoro.core.equations import EquationSystem, as_basic, new_system
 from symoro.core.frames import FrameGeometry, axis_rotation, cross
 from symoro.core.model import Model
-from symoro.dynamics.closed_loop import project, projected_inertia, solve_symmetric
+from symoro.dynamics.closed_loop import project, projected_inertia
 from symoro.dynamics.floating import BASE_WRENCH, base_coordinates
-from symoro.dynamics.inertia import inertia_entries
+from symoro.dynamics.inertia import inertia_entries, solve_symmetric
 from symoro.dynamics.newton_euler import NewtonEuler
 from symoro.dynamics.tree import tree_children
 from symoro.kinematics.recursion import LinkState

@@ -67,18 +67,25 @@ FS1*sign(QP1) + FV1*QP1 + IA1*QDP1 + N31
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Any, Mapping
 
 import sympy
 
 from symoro.core.equations import EquationSystem, new_system
 from symoro.core.frames import axis_rotation, cross, rotate
 from symoro.core.model import Model
-from symoro.dynamics.tree import tree_children, tree_links, variant_model
+from symoro.deprecation import module_getattr
+from symoro.dynamics.tree import tree_children, tree_links
 from symoro.kinematics.recursion import LinkRecursion, LinkState, base_state
 from symoro.robot import Robot, indexed_name
 
-__all__ = ["idm", "ccg", "NewtonEuler"]
+__all__ = ["NewtonEuler", "torque_model", "tree_idm", "tree_ccg"]
+
+# renamed in 0.2 (the doors of every structure are symoro.dynamics.structure's)
+__getattr__ = module_getattr("symoro.dynamics.newton_euler", {
+    "idm": (lambda: tree_idm, "symoro.idm (any structure; newton_euler.tree_idm: the tree's)"),
+    "ccg": (lambda: tree_ccg, "symoro.ccg (any structure; newton_euler.tree_ccg: the tree's)"),
+})
 
 ZERO = sympy.Integer(0)
 
@@ -339,7 +346,9 @@ class NewtonEuler:
         return self.backward()
 
 
-def _torque_model(robot: Robot, name: str, prefix: str, title: str, **options) -> Model:
+def torque_model(robot: Robot, name: str, prefix: str, title: str, **options: Any) -> Model:
+    """The model whose outputs ``{prefix}j`` are the joint torques of :class:`NewtonEuler`
+    run with ``options``, dead equations pruned."""
     names = tuple(indexed_name(prefix, j, wide=robot.wide) for j in robot.moving_joints)
     es = new_system(robot, outputs=names)
     torques = NewtonEuler(es, robot, **options).run()
@@ -347,98 +356,17 @@ def _torque_model(robot: Robot, name: str, prefix: str, title: str, **options) -
     return es.model(name, sympy.Matrix(outputs), robot=robot, title=title).pruned()
 
 
-def idm(robot: Robot, *, tree: bool = False, base: bool = False) -> Model:
-    """The inverse dynamic model Γ = f(q, q̇, q̈) by customised Newton–Euler [dyn].
+def tree_idm(robot: Robot) -> Model:
+    """Γ of the tree (links 1..NL) with every joint's motion given (guide eqs. 4.1–4.10).
 
-    Guide §3.4–3.5.1 and §4.2; seed §IV-B eqs. (5)–(11).  Inertial parameters about the link
-    frame origins (``XX..ZZ``, ``MX..MZ``, ``M``), rotor inertia ``IA q̈``, friction
-    ``FS sign(q̇) + FV q̇``, the wrench ``FX..CZ`` exerted by each link on the environment,
-    gravity ``G`` and the base motion ``W0``, ``WP0``, ``VP0``.
-
-    For a closed-loop robot this is the model projected on the active joints,
-    :func:`symoro.dynamics.closed_loop.closed_loop_idm` (guide eq. 4.40), unless ``tree``.
-
-    Parameters
-    ----------
-    robot : Robot
-        A fixed-base robot (simple, tree or closed loop).
-    tree : bool
-        For a closed-loop robot, the model of the equivalent tree (links 1..NL) instead of
-        the model projected on the active joints.
-    base : bool
-        In base inertial parameters (guide §3.5.2): the model of the robot of base
-        parameters of :func:`symoro.base_parameters` (``XXR2``… in its table), equal to
-        this one once the parameters are regrouped.
-
-    Returns
-    -------
-    Model
-        Outputs ``GAMj`` for each moving joint j of the tree (σj ≠ 2), in frame order;
-        ``result`` is their column.  Dead equations are removed.
-
-    Examples
-    --------
-    >>> import symoro as sm
-    >>> robot = sm.Robot.serial(2, alpha=[0, 0], d=[0, 1])
-    >>> model = sm.idm(robot)
-    >>> [s.name for s in model.outputs]
-    ['GAM1', 'GAM2']
-    >>> value = model.evaluate({s.name: 0.0 for s in model.inputs})
-    >>> value == {'GAM1': 0.0, 'GAM2': 0.0}
-    True
+    The fixed-base model of :func:`symoro.dynamics.structure.idm`; for a closed-loop robot
+    the model of its equivalent tree.
     """
-    if base:
-        # why: identification builds on this module (a cycle at import time)
-        from symoro.identification import base_robot
-
-        robot = base_robot(robot, tree=tree)
-    special = variant_model(robot, "idm", tree)
-    if special is not None:
-        return special
-    if robot.n_loops and not tree:
-        # why: closed_loop imports this module (a cycle at import time)
-        from symoro.dynamics.closed_loop import closed_loop_idm
-
-        return closed_loop_idm(robot)
-    return _torque_model(robot, "idm", "GAM", f"Inverse dynamic model of {robot.name}")
+    return torque_model(robot, "idm", "GAM", f"Inverse dynamic model of {robot.name}")
 
 
-def ccg(robot: Robot, *, tree: bool = False) -> Model:
-    """Centrifugal, Coriolis and gravity torques H(q, q̇) [ccg]: the IDM with q̈ = 0.
-
-    Guide §3.6.1 eq. (3.104) and §5.7.4: ``H = B q̇q̇ + C q̇² + Q + Jᵀ Fe``, with friction and
-    the external wrench kept, so that ``Γ = A q̈ + H``.  For a closed-loop robot, ``Hc`` of
-    :func:`symoro.dynamics.closed_loop.closed_loop_ccg` (guide eq. 4.49), unless ``tree``.
-
-    Parameters
-    ----------
-    robot : Robot
-    tree : bool
-        For a closed-loop robot, H of the equivalent tree.
-
-    Returns
-    -------
-    Model
-        Outputs ``Hj`` for each moving joint j (the guide's names), ``result`` their column.
-
-    Examples
-    --------
-    >>> import symoro as sm
-    >>> model = sm.ccg(sm.Robot.serial(1))
-    >>> model.outputs
-    (H1,)
-    >>> 'QDP1' in {s.name for s in model.inputs}
-    False
-    """
-    special = variant_model(robot, "ccg", tree)
-    if special is not None:
-        return special
-    if robot.n_loops and not tree:
-        # why: closed_loop imports this module (a cycle at import time)
-        from symoro.dynamics.closed_loop import closed_loop_ccg
-
-        return closed_loop_ccg(robot)
+def tree_ccg(robot: Robot) -> Model:
+    """H of the tree: :func:`tree_idm` with q̈ = 0 (guide eq. 3.104)."""
     zero = {j: ZERO for j in robot.moving_joints}
-    return _torque_model(robot, "ccg", "H",
-                         f"Centrifugal, Coriolis and gravity torques of {robot.name}",
-                         qdd=zero)
+    return torque_model(robot, "ccg", "H",
+                        f"Centrifugal, Coriolis and gravity torques of {robot.name}", qdd=zero)

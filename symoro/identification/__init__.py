@@ -10,12 +10,6 @@
 """
 
 from symoro.identification import excitation, signals
-from symoro.identification.base_params import (
-                                              BaseParameters,
-                                              Step,
-                                              base_parameters,
-                                              base_robot,
-)
 from symoro.identification.energy import energy_model
 from symoro.identification.filtered import filtered_model
 from symoro.identification.identify import (
@@ -29,6 +23,7 @@ from symoro.identification.numeric_base import (
                                               numeric_base_parameters,
 )
 from symoro.identification.regressor import RegressorModel, dim
+from symoro.parameters import BaseParameters, Step, base_parameters, base_robot
 
 __all__ = ["base_parameters", "base_robot", "BaseParameters", "Step", "numeric_base_parameters",
            "NumericBaseParameters", "dim", "RegressorModel", "energy_model",

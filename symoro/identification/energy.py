@@ -38,95 +38,25 @@ on the dynamic model, guide eq. 3.69.)
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping, Sequence
-
 import sympy
 
 from symoro.core.equations import EquationSystem, new_system
 from symoro.core.model import Model
-from symoro.identification.parameters import Parameter, check_identifiable_robot, parameter_robot
+from symoro.deprecation import keyword_only, moved
 from symoro.identification.regressor import RegressorModel, identification_parameters
 from symoro.kinematics.constraints import kinematic_constraints
-from symoro.kinematics.recursion import LinkRecursion, LinkState, Names
+from symoro.parameters import energy as parameters_energy
+from symoro.parameters.standard import check_identifiable_robot, parameter_robot
 from symoro.robot import Robot
 
-__all__ = ["energy_model", "energy_coefficients", "EnergyTerms"]
+__all__ = ["energy_model"]
+
+# moved to the parameters layer: still here for one release
+__getattr__ = moved("symoro.identification.energy",
+                    {parameters_energy: ["EnergyTerms", "energy_coefficients"]})
 
 _HALF = sympy.Rational(1, 2)
 _ZERO = sympy.Integer(0)
-
-
-class EnergyTerms:
-    """The velocities, gravity and heights of the links, and the coefficients built on them.
-
-    Parameters
-    ----------
-    es : EquationSystem
-    robot : Robot
-    links : sequence of int, optional
-        The links (antecedents first; default 1..NL).
-    qp : mapping, optional
-        Joint velocities by joint (default ``QPj``; e.g. the passive joints' velocities of
-        a closed loop in terms of the active ones).
-    """
-
-    def __init__(self, es: EquationSystem, robot: Robot, links: Sequence[int] | None = None,
-                 qp: Mapping[int, sympy.Expr] | None = None) -> None:
-        self.es, self.robot = es, robot
-        self.links = tuple(links) if links is not None else tuple(range(1, robot.nl + 1))
-        self.qp = dict(qp or {})
-        moving = LinkRecursion(es, robot, links=self.links, qp=self.qp, velocity=True,
-                               accelerations=False)
-        self.state = moving.run()
-        g = sympy.Matrix(robot.G)
-        still = {j: _ZERO for j in robot.moving_joints}
-        carried = LinkRecursion(es, robot, links=self.links, qp=still,
-                                start=LinkState(w=g, wi=g), velocity=False,
-                                accelerations=False, names=Names(w="GR", wi="GR"))
-        self.gravity = carried.run()
-        self.geometry = moving.geometry
-        self.height: dict[int, sympy.Expr] = {0: _ZERO}
-        for j in self.links:
-            i = robot.frame(j).ant
-            P = self.geometry[j].P
-            value = self.height[i] + sum((self.gravity[i].w[c] * P[c] for c in range(3)),
-                                         _ZERO)
-            self.height[j] = es.assign(es.name("PG", j), value)
-
-    def joint_velocity(self, j: int) -> sympy.Expr:
-        return self.qp.get(j, self.robot.joint(j).QP)
-
-    def coefficients(self, j: int) -> dict[str, sympy.Expr]:
-        """``{field: h}`` of link j (guide eqs. 3.73, 3.74), not yet named."""
-        w, v = self.state[j].w, self.state[j].v
-        g = self.gravity[j].w
-        assert v is not None  # the recursion was asked for the velocities
-        out = {
-            "XX": _HALF * w[0] ** 2, "XY": w[0] * w[1], "XZ": w[0] * w[2],
-            "YY": _HALF * w[1] ** 2, "YZ": w[1] * w[2], "ZZ": _HALF * w[2] ** 2,
-            "MX": w[2] * v[1] - w[1] * v[2] - g[0],
-            "MY": w[0] * v[2] - w[2] * v[0] - g[1],
-            "MZ": w[1] * v[0] - w[0] * v[1] - g[2],
-            "M": _HALF * (v[0] ** 2 + v[1] ** 2 + v[2] ** 2) - self.height[j],
-        }
-        if self.robot.frame(j).sigma != 2:
-            out["IA"] = _HALF * self.joint_velocity(j) ** 2
-        return out
-
-
-def energy_coefficients(es: EquationSystem, robot: Robot,
-                        parameters: Iterable[Parameter],
-                        qp: Mapping[int, sympy.Expr] | None = None,
-                        ) -> dict[Parameter, sympy.Expr]:
-    """The coefficient ``h`` of each parameter (by its slot), not named."""
-    parameters = list(parameters)
-    links = sorted({p.link for p in parameters})
-    needed: set[int] = set()
-    for j in links:
-        needed |= set(robot.chain(j))
-    terms = EnergyTerms(es, robot, [j for j in range(1, robot.nl + 1) if j in needed], qp)
-    by_link = {j: terms.coefficients(j) for j in links}
-    return {p: by_link[p.link].get(p.field, _ZERO) for p in parameters}
 
 
 def _loop_velocities(robot: Robot, es: EquationSystem) -> tuple[Model | None,
@@ -144,7 +74,8 @@ def _loop_velocities(robot: Robot, es: EquationSystem) -> tuple[Model | None,
     return ckel, qp
 
 
-def energy_model(robot: Robot, base: bool = True, *, rotor: bool = True) -> RegressorModel:
+@keyword_only("base")
+def energy_model(robot: Robot, *, base: bool = True, rotor: bool = True) -> RegressorModel:
     """The energy identification model ``H = h(q, q̇) χ`` (guide §3.6.3.2, §5.8.2).
 
     Parameters
@@ -171,7 +102,7 @@ def energy_model(robot: Robot, base: bool = True, *, rotor: bool = True) -> Regr
     names = [f"H{p.name}" for p in parameters]
     es = new_system(symbolic, outputs=names)
     ckel, qp = _loop_velocities(symbolic, es)
-    h = energy_coefficients(es, symbolic, parameters, qp)
+    h = parameters_energy.energy_coefficients(es, symbolic, parameters, qp)
     row = [es.output(f"H{p.name}", h[p]) if h[p] != 0 else _ZERO for p in parameters]
     kind = "base" if base else "standard"
     equations = (tuple(ckel.equations) if ckel is not None else ()) + tuple(es.equations)

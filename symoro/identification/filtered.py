@@ -46,15 +46,17 @@ import sympy
 
 from symoro.core.equations import new_system
 from symoro.core.model import Model
-from symoro.dynamics.newton_euler import NewtonEuler, ccg, idm
+from symoro.deprecation import keyword_only
+from symoro.dynamics.newton_euler import NewtonEuler
+from symoro.dynamics.structure import ccg, idm
 from symoro.identification.derivatives import propagate
-from symoro.identification.parameters import Parameter, check_identifiable_robot
 from symoro.identification.regressor import (
     RegressorModel,
     identification_parameters,
     regressor,
 )
 from symoro.kinematics.constraints import kinematic_constraints
+from symoro.parameters.standard import Parameter, check_identifiable_robot
 from symoro.robot import Robot, indexed_name
 
 __all__ = ["filtered_model", "momentum_robot"]
@@ -93,7 +95,8 @@ def _time_seeds(robot: Robot, model: Model, ckel: Model,
     return seeds
 
 
-def filtered_model(robot: Robot, base: bool = True, *, friction: bool = True,
+@keyword_only("base")
+def filtered_model(robot: Robot, *, base: bool = True, friction: bool = True,
                    rotor: bool = True) -> RegressorModel:
     """The filtered identification model: D1 and D2 of ``Γ = (d/dt D1 + D2) χ`` (App. 4.5).
 

@@ -36,8 +36,8 @@ import sympy
 
 from symoro.geometry.loops import LoopError, loop_solution, solve_loops
 from symoro.identification.numeric import random_states
-from symoro.identification.parameters import check_identifiable_robot
 from symoro.identification.regressor import RegressorModel, dim
+from symoro.parameters.standard import check_identifiable_robot
 from symoro.robot import Robot
 from symoro.runtime.result import ResultFunction
 

@@ -39,9 +39,11 @@ import sympy
 
 from symoro.core.equations import new_system
 from symoro.core.model import Model
-from symoro.dynamics.newton_euler import idm
+from symoro.deprecation import keyword_only
+from symoro.dynamics.structure import idm
 from symoro.identification.derivatives import propagate
-from symoro.identification.parameters import (
+from symoro.parameters.base import base_parameters
+from symoro.parameters.standard import (
     Parameter,
     check_identifiable_robot,
     numeric_values,
@@ -89,9 +91,6 @@ def identification_parameters(robot: Robot, base: bool, *, friction: bool = True
     base parameters (grouped slots hold ``XXR2``…).
     """
     if base:
-        # why: base_params builds on this module through energy (a cycle at import time)
-        from symoro.identification.base_params import base_parameters
-
         parameters = list(base_parameters(robot, friction=friction, rotor=rotor).parameters)
     else:
         parameters = standard_parameters(robot, friction=friction, rotor=rotor)
@@ -135,7 +134,8 @@ def regressor(model: Model, parameters: Sequence[Parameter], *, name: str, title
     return result.pruned()  # type: ignore[return-value]
 
 
-def dim(robot: Robot, base: bool = True, *, friction: bool = True,
+@keyword_only("base")
+def dim(robot: Robot, *, base: bool = True, friction: bool = True,
         rotor: bool = True) -> RegressorModel:
     """The dynamic identification model ``Γ = W(q, q̇, q̈) χ`` [dim] (guide §3.6.3.1, §5.8.3).
 

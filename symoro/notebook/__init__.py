@@ -20,21 +20,32 @@ on first use, so that ``import symoro`` stays light.
 
 from __future__ import annotations
 
-import importlib
 from typing import Any
 
 __all__ = ["RobotEditor", "ModelMenu", "RobotViewer", "plots", "display", "check"]
 
-_LAZY = {"RobotEditor": "symoro.notebook.editor", "ModelMenu": "symoro.notebook.menu",
-         "RobotViewer": "symoro.notebook.viewer", "plots": "symoro.notebook.plots",
-         "display": "symoro.notebook.display", "check": "symoro.notebook.exercises"}
-
 
 def __getattr__(name: str) -> Any:
-    if name not in _LAZY:
-        raise AttributeError(f"module 'symoro.notebook' has no attribute {name!r}")
-    module = importlib.import_module(_LAZY[name])
-    return module if module.__name__.endswith(name) else getattr(module, name)
+    # Written out (not importlib) so that the import graph, and import-linter, see them.
+    if name == "RobotEditor":
+        from .editor import RobotEditor
+        return RobotEditor
+    if name == "ModelMenu":
+        from .menu import ModelMenu
+        return ModelMenu
+    if name == "RobotViewer":
+        from .viewer import RobotViewer
+        return RobotViewer
+    if name == "check":
+        from .exercises import check
+        return check
+    if name == "plots":
+        import symoro.notebook.plots as plots  # not "from .": that asks this __getattr__
+        return plots
+    if name == "display":
+        import symoro.notebook.display as display
+        return display
+    raise AttributeError(f"module 'symoro.notebook' has no attribute {name!r}")
 
 
 def __dir__() -> list[str]:

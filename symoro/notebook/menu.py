@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import base64
 import html
-import importlib
 import inspect
 import re
 import time
@@ -84,14 +83,7 @@ def available_entries(menu: str | None = None) -> list[MenuEntry]:
 
 
 def _languages() -> list[str]:
-    out = []
-    for lang in registry.LANGUAGES.values():
-        try:
-            importlib.import_module(lang.module)
-        except ImportError:
-            continue
-        out.append(lang.label)
-    return out
+    return [lang.label for lang in registry.LANGUAGES.values()]
 
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -305,6 +297,8 @@ class ModelMenu(widgets.VBox):
         accepted = _parameters(entry.resolve())
         base = _base_option(entry)
         for option in entry.options + ((base,) if base is not None else ()):
+            if not option.applies(robot):  # e.g. "tree" for a robot that is its own tree
+                continue
             if option.name in accepted or option.name == _VIA_BASE_ROBOT:
                 self._options[option.name] = self._option_widget(option, robot)
         self._option_box.children = tuple(self._options.values())

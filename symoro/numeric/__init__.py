@@ -24,10 +24,10 @@ release, with a :class:`DeprecationWarning`.
 (4, 4)
 """
 
-import warnings
-from typing import Any
+from functools import partial
 
 from symoro import runtime as _runtime
+from symoro.deprecation import module_getattr
 from symoro.geometry.loops import LoopResidual
 from symoro.numeric.ik import igm_solver
 from symoro.numeric.kinematics import FrameKinematics
@@ -39,13 +39,7 @@ from symoro.runtime.solve import levenberg_marquardt
 __all__ = ["FrameKinematics", "igm_solver", "LoopSolver", "LoopResidual", "levenberg_marquardt",
            "quintic", "evaluate_along", "simulate", "energies"]
 
-_MOVED = ("CompiledModel", "compile_model", "CBatchModel", "CompilerError",
-          "CompilerNotFoundError", "ResultFunction", "MissingValueError", "number")
-
-
-def __getattr__(name: str) -> Any:
-    if name in _MOVED:
-        warnings.warn(f"symoro.numeric.{name} moved to symoro.runtime.{name}; the old name "
-                      "goes in the next release", DeprecationWarning, stacklevel=2)
-        return getattr(_runtime, name)
-    raise AttributeError(f"module 'symoro.numeric' has no attribute {name!r}")
+__getattr__ = module_getattr("symoro.numeric", {
+    name: (partial(getattr, _runtime, name), f"symoro.runtime.{name}")
+    for name in ("CompiledModel", "compile_model", "CBatchModel", "CompilerError",
+                 "CompilerNotFoundError", "ResultFunction", "MissingValueError", "number")})

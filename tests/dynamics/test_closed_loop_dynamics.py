@@ -15,6 +15,12 @@ import pytest
 from dyn_reference import relative_error
 
 import symoro as sm
+from symoro.dynamics.closed_loop import (
+    closed_loop_ccg,
+    closed_loop_ddm,
+    closed_loop_idm,
+    closed_loop_inertia_matrix,
+)
 
 
 @lru_cache(maxsize=None)
@@ -138,9 +144,9 @@ def _values(robot, q: dict, qd: np.ndarray, qdd: np.ndarray, gam: np.ndarray | N
 @pytest.fixture(scope="module")
 def sr400_models():
     robot = _sample("sr400")
-    return {"tree": sm.idm(robot, tree=True), "idm": sm.closed_loop_idm(robot),
-            "inm": sm.closed_loop_inertia_matrix(robot), "ccg": sm.closed_loop_ccg(robot),
-            "ddm": sm.closed_loop_ddm(robot)}
+    return {"tree": sm.idm(robot, tree=True), "idm": closed_loop_idm(robot),
+            "inm": closed_loop_inertia_matrix(robot), "ccg": closed_loop_ccg(robot),
+            "ddm": closed_loop_ddm(robot)}
 
 
 def _evaluate(model, values):
@@ -186,7 +192,7 @@ def test_sr400_direct_model_inverts_the_inverse_one(sr400_models):
 def test_akr3000_projected_torques_equal_virtual_work():
     """Two loops, prismatic actuators, non-parallelogram: the same virtual-work check."""
     robot = _sample("akr3000")
-    tree, projected = sm.idm(robot, tree=True), sm.closed_loop_idm(robot)
+    tree, projected = sm.idm(robot, tree=True), closed_loop_idm(robot)
     rng = np.random.default_rng(42)
     robot, q, G, qd, qdd, qd_a, qdd_a = _closed_state("akr3000", rng)
     values = _values(robot, q, qd, qdd)
@@ -199,15 +205,15 @@ def test_akr3000_projected_torques_equal_virtual_work():
 
 def test_a_robot_without_loop_is_refused():
     with pytest.raises(ValueError, match="no closed loop"):
-        sm.closed_loop_idm(sm.robots.load("rx90"))
+        closed_loop_idm(sm.robots.load("rx90"))
 
 
 @pytest.mark.parametrize("name", ["sr400", "akr3000"])
 def test_the_generic_models_of_a_closed_loop_are_the_projected_ones(name):
     """``sm.idm`` & co. never return the tree's model of a closed loop silently (SPEC §4)."""
     robot = sm.robots.load(name)
-    pairs = ((sm.idm, sm.closed_loop_idm), (sm.ccg, sm.closed_loop_ccg),
-             (sm.inertia_matrix, sm.closed_loop_inertia_matrix), (sm.ddm, sm.closed_loop_ddm))
+    pairs = ((sm.idm, closed_loop_idm), (sm.ccg, closed_loop_ccg),
+             (sm.inertia_matrix, closed_loop_inertia_matrix), (sm.ddm, closed_loop_ddm))
     for generic, projected in pairs:
         model, expected = generic(robot), projected(robot)
         assert model.equations == expected.equations and model.outputs == expected.outputs

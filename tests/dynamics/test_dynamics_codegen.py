@@ -17,6 +17,12 @@ import pytest
 from dyn_reference import PinRobot, relative_error, robots
 
 import symoro as sm
+from symoro.dynamics.closed_loop import (
+    closed_loop_ccg,
+    closed_loop_ddm,
+    closed_loop_idm,
+    closed_loop_inertia_matrix,
+)
 
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc is not installed")
 
@@ -32,8 +38,8 @@ def _models():
                                     ("ccg", sm.ccg), ("ddm", sm.ddm))}
     sr400 = sm.robots.load("sr400")
     models.update({f"{kind}_sr400": builder(sr400) for kind, builder in (
-        ("idm", sm.closed_loop_idm), ("inm", sm.closed_loop_inertia_matrix),
-        ("ccg", sm.closed_loop_ccg), ("ddm", sm.closed_loop_ddm))})
+        ("idm", closed_loop_idm), ("inm", closed_loop_inertia_matrix),
+        ("ccg", closed_loop_ccg), ("ddm", closed_loop_ddm))})
     return models
 
 

@@ -17,6 +17,7 @@ from mdh_reference import random_robot, random_state
 from moving_reference import FreeFlyer, random_floating_robot, rotation
 
 import symoro as sm
+from symoro.dynamics.flexible import flexible_ddm, flexible_idm
 
 N_ROBOTS = 16
 
@@ -48,7 +49,7 @@ def _elastic(robot: sm.Robot, values: dict, j: int) -> float:
 def test_flexible_idm_fed_to_the_rigid_ddm_gives_the_accelerations_back(k):
     robot = ROBOTS[k]
     flexible = set(sm.dynamics.flexible.flexible_joints(robot))
-    idm, ddm = sm.flexible_idm(robot), sm.ddm(sm.rigid_robot(robot))
+    idm, ddm = flexible_idm(robot), sm.ddm(sm.rigid_robot(robot))
     assert [s.name for s in idm.outputs] == [
         f"{'QDP' if j in flexible else 'GAM'}{j}" for j in robot.moving_joints]
     reference = PinRobot(robot)
@@ -73,7 +74,7 @@ def test_flexible_ddm_is_aba_with_the_elastic_torques(k):
     robot = ROBOTS[k]
     flexible = set(sm.dynamics.flexible.flexible_joints(robot))
     model = sm.ddm(robot)
-    assert model == sm.flexible_ddm(robot)
+    assert model == flexible_ddm(robot)
     names = {s.name for s in model.inputs}
     assert not {f"GAM{j}" for j in flexible} & names
     reference = PinRobot(robot)
@@ -89,12 +90,12 @@ def test_flexible_ddm_is_aba_with_the_elastic_torques(k):
 def test_reference_positions_of_the_springs():
     robot = ROBOTS[1]
     flexible = sm.dynamics.flexible.flexible_joints(robot)
-    model = sm.flexible_ddm(robot, reference=True)
+    model = flexible_ddm(robot, reference=True)
     assert {f"QR{j}" for j in flexible} <= {s.name for s in model.inputs}
     rng = np.random.default_rng(3)
     values = random_state(rng, robot) | {f"QR{j}": float(rng.uniform(-1, 1)) for j in flexible}
-    shifted = sm.flexible_ddm(robot).evaluate(
-        {s.name: values[s.name] for s in sm.flexible_ddm(robot).inputs} | {
+    shifted = flexible_ddm(robot).evaluate(
+        {s.name: values[s.name] for s in flexible_ddm(robot).inputs} | {
             f"GAM{j}": 0.0 for j in flexible})
     # the elastic torque of a spring at qr: −k (q − qr) = −k q + k qr; compare with a DDM
     # whose rigid twin gets that torque
@@ -168,7 +169,7 @@ def test_energy_is_conserved_without_friction(k):
 def test_highspeed_machine_idm_and_ddm_are_the_flexible_models():
     robot = sm.robots.load("highspeed")
     idm, ddm = sm.idm(robot), sm.ddm(robot)
-    assert idm == sm.flexible_idm(robot) and ddm == sm.flexible_ddm(robot)
+    assert idm == flexible_idm(robot) and ddm == flexible_ddm(robot)
     assert [s.name for s in idm.outputs] == ["QDP1", "QDP2", "QDP3", "QDP4", "GAM5", "QDP6",
                                              "QDP7", "QDP8", "GAM9", "QDP10", "QDP11", "QDP13"]
     assert sorted(s.name for s in ddm.inputs if s.name.startswith("GAM")) == ["GAM5", "GAM9"]
@@ -176,7 +177,7 @@ def test_highspeed_machine_idm_and_ddm_are_the_flexible_models():
     rigid = sm.idm(sm.rigid_robot(robot))
     assert [s.name for s in rigid.outputs] == [f"GAM{j}" for j in robot.moving_joints]
     numeric = robot.subs(sm.robots.values("highspeed"))
-    idm_n, ddm_n = sm.flexible_idm(numeric), sm.flexible_ddm(numeric)
+    idm_n, ddm_n = flexible_idm(numeric), flexible_ddm(numeric)
     rng = np.random.default_rng(12)
     values = random_state(rng, numeric)
     out = idm_n.evaluate({s.name: values[s.name] for s in idm_n.inputs})
@@ -220,4 +221,4 @@ def test_flexible_joints_on_a_floating_base():
 def test_flexible_joints_in_closed_loops_are_refused():
     robot = sm.robots.load("sr400").replace_joint(2, eta=1, k=sympy.Symbol("K2", real=True))
     with pytest.raises(ValueError, match="closed loops"):
-        sm.flexible_idm(robot)
+        flexible_idm(robot)

@@ -16,6 +16,13 @@ from mdh_reference import random_state
 from moving_reference import FreeFlyer, random_floating_robot, rotation
 
 import symoro as sm
+from symoro.dynamics.floating import (
+    base_wrench,
+    floating_ccg,
+    floating_ddm,
+    floating_idm,
+    floating_inertia_matrix,
+)
 
 N_TREES = 30
 BASE = ["VPB1", "VPB2", "VPB3", "WPB1", "WPB2", "WPB3"]
@@ -38,8 +45,8 @@ def trees() -> list:
 def compiled(kind: str, k: int):
     key = (kind, k)
     if key not in _CACHE:
-        builder = {"idm": sm.floating_idm, "ddm": sm.floating_ddm, "wrench": sm.base_wrench,
-                   "inm": sm.floating_inertia_matrix, "ccg": sm.floating_ccg}[kind]
+        builder = {"idm": floating_idm, "ddm": floating_ddm, "wrench": base_wrench,
+                   "inm": floating_inertia_matrix, "ccg": floating_ccg}[kind]
         model = builder(trees()[k])
         _CACHE[key] = (model, model.compile())
     return _CACHE[key]
@@ -173,7 +180,7 @@ def test_inertia_matrix_and_h_of_eq_30():
 def _simulate_free(robot: sm.Robot, values: dict, steps: int, dt: float):
     """RK4 of the floating DDM with Γ = 0, no gravity, no friction: returns the Pinocchio
     centroidal momentum (linear, angular about the centre of mass, world axes) at each step."""
-    model = sm.floating_ddm(robot, world=False)
+    model = floating_ddm(robot, world=False)
     f = model.compile()
     ff = FreeFlyer(robot)
     ff.set_gravity(np.eye(3), np.zeros(3))
@@ -246,7 +253,7 @@ def test_world_frame_acceleration_is_eq_40():
     theta = sympy.Symbol("psi", real=True)
     c, s = sympy.cos(theta), sympy.sin(theta)
     Z = tuple(sympy.sympify(x) for x in (c, -s, 0, 1, s, c, 0, 2, 0, 0, 1, 3, 0, 0, 0, 1))
-    model = sm.floating_idm(robot.replace(Z=Z))
+    model = floating_idm(robot.replace(Z=Z))
     rng = np.random.default_rng(3)
     values = {s.name: float(rng.uniform(-1, 1)) for s in model.inputs}
     out = model.evaluate(values)
@@ -263,7 +270,7 @@ def test_sample_robots_with_their_numbers(name):
     robot = sm.robots.load(name).subs(sm.robots.values(name))
     ff = FreeFlyer(robot)
     idm, ddm = sm.idm(robot), sm.ddm(robot)
-    assert idm == sm.floating_idm(robot) and ddm == sm.floating_ddm(robot)
+    assert idm == floating_idm(robot) and ddm == floating_ddm(robot)
     rng = np.random.default_rng(5)
     values, R, p, G0 = floating_state(rng, robot)
     G0 = np.array([float(g) for g in robot.G])
@@ -283,7 +290,7 @@ def test_sample_robots_with_their_numbers(name):
 
 
 def test_the_6x6_solve_is_symbolic_and_the_model_customised():
-    model = sm.floating_idm(sm.robots.load("satellite"))
+    model = floating_idm(sm.robots.load("satellite"))
     names = {s.name for s in model.inputs}
     assert not names & {"VPX", "VPY", "VPZ", "WPX", "WPY", "WPZ", "VX", "VY", "VZ"}
     assert {"WX", "WY", "WZ", "QDP1", "QDP2"} <= names
@@ -295,6 +302,6 @@ def test_the_6x6_solve_is_symbolic_and_the_model_customised():
 
 def test_refusals_name_the_model():
     with pytest.raises(ValueError, match="floating_idm is the model of a floating base"):
-        sm.floating_idm(sm.robots.load("rx90"))
+        floating_idm(sm.robots.load("rx90"))
     with pytest.raises(ValueError, match="base_wrench is the model of a floating or mobile"):
-        sm.base_wrench(sm.robots.load("rx90"))
+        base_wrench(sm.robots.load("rx90"))

@@ -23,6 +23,8 @@ from moving_reference import (
 )
 
 import symoro as sm
+from symoro.dynamics.floating import base_wrench
+from symoro.dynamics.mobile import mobile_ccg, mobile_ddm, mobile_idm, mobile_inertia_matrix
 
 NAMES = ["mobile", "mobilearm"]
 _CACHE: dict = {}
@@ -34,8 +36,8 @@ def setup(name: str):
         values = sm.robots.values(name)
         robot = sm.robots.load(name).subs(values)
         models = {kind: builder(robot) for kind, builder in (
-            ("jac", sm.mobile_jacobian), ("idm", sm.mobile_idm), ("ddm", sm.mobile_ddm),
-            ("inm", sm.mobile_inertia_matrix), ("ccg", sm.mobile_ccg),
+            ("jac", sm.mobile_jacobian), ("idm", mobile_idm), ("ddm", mobile_ddm),
+            ("inm", mobile_inertia_matrix), ("ccg", mobile_ccg),
             ("posture", sm.posture_kinematics))}
         compiled = {kind: (m, m.compile()) for kind, m in models.items()}
         wheels = {w.joint: float(w.radius) for w in sm.wheels(robot)}
@@ -248,7 +250,7 @@ def _symmetric(name: str) -> None:
         values[f"MX{j}"] = values[f"MY{j}"] = values[f"MZ{j}"] = 0.0
     symmetric = sm.robots.load(name).subs(values)
     models = {kind: builder(symmetric) for kind, builder in (
-        ("jac", sm.mobile_jacobian), ("ddm", sm.mobile_ddm),
+        ("jac", sm.mobile_jacobian), ("ddm", mobile_ddm),
         ("posture", sm.posture_kinematics))}
     compiled = {kind: (m, m.compile()) for kind, m in models.items()}
     _CACHE["symmetric"] = (symmetric, FreeFlyer(symmetric), wheels, compiled, height)
@@ -267,25 +269,25 @@ def test_a_straight_path_with_symmetric_torques_stays_straight():
 
 def test_generic_models_dispatch_to_the_mobile_ones():
     robot = sm.robots.load("mobile")
-    assert sm.idm(robot) == sm.mobile_idm(robot)
-    assert sm.ddm(robot) == sm.mobile_ddm(robot)
-    assert sm.idm(robot, tree=True) == sm.base_wrench(robot)
+    assert sm.idm(robot) == mobile_idm(robot)
+    assert sm.ddm(robot) == mobile_ddm(robot)
+    assert sm.idm(robot, tree=True) == base_wrench(robot)
     assert [s.name for s in sm.inertia_matrix(robot).outputs] == ["A22", "A23", "A33"]
 
 
 def test_the_actuation_must_determine_the_motion():
     robot = sm.robots.load("mobilearm")
     with pytest.raises(ValueError, match="joint.s. 5 are passive"):
-        sm.mobile_idm(robot.replace_frame(5, mu=0))
+        mobile_idm(robot.replace_frame(5, mu=0))
     with pytest.raises(ValueError, match="over-determine the motion"):
-        sm.mobile_idm(robot.replace_frame(3, mu=1))          # the castor steered as well
+        mobile_idm(robot.replace_frame(3, mu=1))          # the castor steered as well
     with pytest.raises(ValueError, match="do not determine the motion"):
-        sm.mobile_idm(robot.replace_frame(2, mu=0))          # one motorised wheel only
+        mobile_idm(robot.replace_frame(2, mu=0))          # one motorised wheel only
     flat = robot.replace(Z=tuple(sympy.Integer(v) for v in np.eye(4).ravel()))
     with pytest.raises(ValueError, match="centre on the ground"):
         sm.wheels(flat)
     with pytest.raises(ValueError, match="wheeled mobile robot"):
-        sm.mobile_idm(sm.robots.load("satellite"))
+        mobile_idm(sm.robots.load("satellite"))
     with pytest.raises(ValueError, match="not a wheel"):
         sm.wheels(robot, joints=[6])
 
@@ -327,7 +329,7 @@ def test_a_steered_wheel():
     ff = FreeFlyer(robot)
     ff.model.gravity = pin.Motion(np.array([0, 0, -9.81]), np.zeros(3))
     compiled = {kind: (m, m.compile()) for kind, m in (
-        ("jac", sm.mobile_jacobian(robot)), ("idm", sm.mobile_idm(robot)))}
+        ("jac", sm.mobile_jacobian(robot)), ("idm", mobile_idm(robot)))}
     rng = np.random.default_rng(5)
     for _ in range(3):
         values = random_values(rng, robot)

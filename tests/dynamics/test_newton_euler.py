@@ -10,6 +10,7 @@ from dyn_reference import N_ROBOTS, PinRobot, call, model_of, relative_error, ro
 from mdh_reference import pin_configuration, random_robot, random_state
 
 import symoro as sm
+from symoro.dynamics.floating import floating_idm
 
 STATES = 5
 
@@ -157,4 +158,4 @@ def test_a_floating_base_gets_its_own_model():
     model = sm.idm(robot)
     assert [s.name for s in model.outputs][:6] == ["VPB1", "VPB2", "VPB3", "WPB1", "WPB2",
                                                    "WPB3"]
-    assert model == sm.floating_idm(robot)
+    assert model == floating_idm(robot)

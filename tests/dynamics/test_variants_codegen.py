@@ -20,22 +20,32 @@ import symoro as sm
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "codegen"))
 from codegen_helpers import compile_c, evaluate_listing, import_python, reference_outputs  # noqa: E402
 
+from symoro.dynamics.flexible import flexible_ddm, flexible_idm
+from symoro.dynamics.floating import (
+    base_wrench,
+    floating_ccg,
+    floating_ddm,
+    floating_idm,
+    floating_inertia_matrix,
+)
+from symoro.dynamics.mobile import mobile_ddm, mobile_idm, mobile_inertia_matrix
+
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc is not installed")
 
 BUILDERS = {
-    "flexible_idm_highspeed": (sm.flexible_idm, "highspeed"),
-    "flexible_ddm_highspeed": (sm.flexible_ddm, "highspeed"),
-    "floating_idm_satellite": (sm.floating_idm, "satellite"),
-    "floating_ddm_biped": (sm.floating_ddm, "biped"),
-    "base_wrench_biped": (sm.base_wrench, "biped"),
-    "floating_inm_satellite": (sm.floating_inertia_matrix, "satellite"),
-    "floating_ccg_satellite": (sm.floating_ccg, "satellite"),
+    "flexible_idm_highspeed": (flexible_idm, "highspeed"),
+    "flexible_ddm_highspeed": (flexible_ddm, "highspeed"),
+    "floating_idm_satellite": (floating_idm, "satellite"),
+    "floating_ddm_biped": (floating_ddm, "biped"),
+    "base_wrench_biped": (base_wrench, "biped"),
+    "floating_inm_satellite": (floating_inertia_matrix, "satellite"),
+    "floating_ccg_satellite": (floating_ccg, "satellite"),
     "wheels_mobile": (sm.wheel_constraints, "mobile"),
     "mobile_jacobian_mobile": (sm.mobile_jacobian, "mobile"),
     "posture_mobilearm": (sm.posture_kinematics, "mobilearm"),
-    "mobile_idm_mobilearm": (sm.mobile_idm, "mobilearm"),
-    "mobile_ddm_mobile": (sm.mobile_ddm, "mobile"),
-    "mobile_inm_mobilearm": (sm.mobile_inertia_matrix, "mobilearm"),
+    "mobile_idm_mobilearm": (mobile_idm, "mobilearm"),
+    "mobile_ddm_mobile": (mobile_ddm, "mobile"),
+    "mobile_inm_mobilearm": (mobile_inertia_matrix, "mobilearm"),
     "lagrange_rx90": (sm.lagrange, "rx90"),
 }
 

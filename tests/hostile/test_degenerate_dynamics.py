@@ -11,6 +11,7 @@ import sympy
 
 import symoro as sm
 from symoro.dynamics.direct import SingularInertiaError
+from symoro.dynamics.floating import floating_idm
 from tests.hostile.guards import bounded
 
 _INERTIAL = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M")
@@ -106,8 +107,8 @@ def test_a_massless_floating_robot_is_named():
     for j in range(0, robot.nl + 1):
         massless = massless.replace_link(j, **{key: 0 for key in _INERTIAL}, IA=0)
     with pytest.raises(SingularInertiaError, match="Satellite: the base .*no mass"):
-        sm.floating_idm(massless)
+        floating_idm(massless)
     # a mass but no inertia: the angular acceleration is undetermined
     point = massless.replace_link(0, M=sympy.Symbol("M0", real=True))
     with pytest.raises(SingularInertiaError, match="Satellite: the base .*no inertia"):
-        sm.floating_idm(point)
+        floating_idm(point)

@@ -17,6 +17,7 @@ import sympy
 from name_clash import applicable, assign_names, build, clash_case, generated_families
 
 import symoro as sm
+from symoro.dynamics.flexible import flexible_idm
 from symoro.models import MODELS
 from symoro.robot import Robot, RobotError, parameter_places
 
@@ -39,7 +40,7 @@ CASES = ([("rx90", m) for m in applicable(ROBOTS["rx90"]) if m not in _SLOW]
          + [("tree", "idm"), ("tree", "jac")]
          # one model of each other kind: wheels, loops, a floating base (cheapest ones)
          + [("mobile", "mjac"), ("mobile", "posture"), ("sr400", "ckel"),
-            ("sr400", "clinm"), ("satellite", "finm")])
+            ("sr400", "inm"), ("satellite", "inm")])
 
 
 def _parameters(robot: Robot, model) -> list[str]:
@@ -114,4 +115,4 @@ def test_a_reference_input_named_like_a_parameter_is_refused():
     symbol = next(iter(robot.frame(joint).d.free_symbols | robot.link(joint).M.free_symbols))
     clashing = robot.subs({symbol: sympy.Symbol(f"QR{joint}", real=True)})
     with pytest.raises(ValueError, match=f"QR{joint}"):
-        sm.flexible_idm(clashing, reference=True)
+        flexible_idm(clashing, reference=True)

@@ -22,7 +22,7 @@ from ident_reference import numeric_rank, pin_regressor, stacked_states
 from mdh_reference import random_robot
 
 import symoro as sm
-from symoro.identification.parameters import parameter_robot, without_wrench
+from symoro.parameters.standard import parameter_robot, without_wrench
 from symoro.runtime.result import ResultFunction
 
 N_ROBOTS = 50

@@ -16,8 +16,8 @@ from ident_reference import stacked_states
 from mdh_reference import mdh_matrix, random_robot
 
 import symoro as sm
-from symoro.identification.parameters import without_wrench
 from symoro.identification.regressor import regressor_values
+from symoro.parameters.standard import without_wrench
 from symoro.runtime.result import ResultFunction
 
 

@@ -13,8 +13,8 @@ from dyn_reference import PinRobot
 from mdh_reference import random_robot
 
 import symoro as sm
-from symoro.identification.parameters import without_wrench
 from symoro.identification.regressor import regressor_values
+from symoro.parameters.standard import without_wrench
 from symoro.runtime.result import ResultFunction
 
 

@@ -14,7 +14,7 @@ import pytest
 from dyn_reference import PinRobot
 
 import symoro as sm
-from symoro.identification.parameters import without_wrench
+from symoro.parameters.standard import without_wrench
 
 VALUES = sm.robots.values("rx90")
 ROBOT = sm.robots.load("rx90")

@@ -19,8 +19,8 @@ from mdh_reference import pinocchio_model, random_robot
 
 import symoro as sm
 from symoro.identification.numeric_base import closed_states
-from symoro.identification.parameters import without_wrench
 from symoro.identification.regressor import regressor_values
+from symoro.parameters.standard import without_wrench
 from symoro.runtime.result import ResultFunction
 
 

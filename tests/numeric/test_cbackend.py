@@ -12,6 +12,7 @@ import pytest
 import sympy
 
 import symoro as sm
+from symoro.dynamics.closed_loop import closed_loop_idm
 from symoro.runtime import MissingValueError, cbackend
 from symoro.runtime.cbackend import CBatchModel, CompilerError, CompilerNotFoundError
 
@@ -42,7 +43,7 @@ def _models():
         "stanford fast dgm": lambda: sm.fast_dgm(stanford),
         "stanford jacobian": lambda: sm.jacobian(stanford),
         "stanford idm": lambda: sm.idm(stanford),
-        "sr400 closed-loop idm": lambda: sm.closed_loop_idm(sr400),
+        "sr400 closed-loop idm": lambda: closed_loop_idm(sr400),
     }
 
 

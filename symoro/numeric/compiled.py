@@ -1,0 +1,13 @@
+"""Deprecated: moved to :mod:`symoro.runtime.compiled` (the runtime layer); its names still
+work for one release, with a DeprecationWarning."""
+
+from __future__ import annotations
+
+from symoro.deprecation import moved
+from symoro.runtime import compiled
+
+__all__: list[str] = []
+
+__getattr__ = moved("symoro.numeric.compiled", {
+    compiled: ["CompiledModel", "as_input", "compile_model"],
+})
