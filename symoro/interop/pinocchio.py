@@ -34,6 +34,7 @@ import numpy as np
 import sympy
 
 from symoro.core.frames import mdh_matrix
+from symoro.core.parallel_axis import inertia_about_com
 from symoro.io.urdf_mdh import save_urdf
 from symoro.robot import Robot
 
@@ -135,7 +136,7 @@ def to_pinocchio(robot: Robot, values: Mapping[str, float] | None = None) -> Pin
                             for k in ("MX", "MY", "MZ")]) / mass
             inertia_o = np.array([[_number(x, f"inertia, link {j}") for x in row]
                                   for row in link.inertia.tolist()])
-            inertia_c = inertia_o - mass * (com @ com * np.eye(3) - np.outer(com, com))
+            inertia_c = inertia_about_com(mass, com, inertia_o)
             body = pin.SE3(offset[j][:3, :3].copy(), offset[j][:3, 3].copy())
             model.appendBodyToJoint(joint_of[j], pin.Inertia(mass, com, inertia_c), body)
     model.armature = np.array(armature)

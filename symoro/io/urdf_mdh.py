@@ -88,6 +88,7 @@ import numpy as np
 import sympy
 
 from symoro.core.frames import mdh_matrix, numeric_transform
+from symoro.core.parallel_axis import inertia_about_com, inertia_about_origin
 from symoro.io.urdf import (
     UrdfDocument,
     UrdfInertial,
@@ -558,8 +559,7 @@ def _about_origin(inertial: UrdfInertial, offset: np.ndarray
     placed in an MDH frame by ``offset`` (the link frame in the MDH frame)."""
     T = offset @ inertial.origin
     R, c, m = T[:3, :3], T[:3, 3], inertial.mass
-    J = R @ inertial.inertia @ R.T + m * ((c @ c) * np.eye(3) - np.outer(c, c))
-    return m, m * c, J
+    return m, m * c, inertia_about_origin(m, c, inertial.inertia, R)
 
 
 def _dynamics(tree: _Tree, nf: int, placements: dict[str, LinkPlacement], tol: float,
@@ -773,8 +773,7 @@ def _link_inertial(robot: Robot, j: int) -> UrdfInertial | None:
     c = ms / m if m else np.zeros(3)
     T = np.eye(4)
     T[:3, 3] = c
-    return UrdfInertial(mass=m, origin=T, inertia=J - m * ((c @ c) * np.eye(3)
-                                                              - np.outer(c, c)))
+    return UrdfInertial(mass=m, origin=T, inertia=inertia_about_com(m, c, J))
 
 
 def urdf_document(robot: Robot, values: Mapping[str, float] | None = None, *,
