@@ -43,8 +43,16 @@ __all__ = [
     "RobotError",
     "RobotWarning",
     "GEOMETRIC_FIELDS",
+    "STRUCTURE_FIELDS",
+    "TRANSFORM_FIELDS",
     "DYNAMIC_FIELDS",
+    "INERTIA_FIELDS",
+    "MOMENT_FIELDS",
+    "INERTIAL_FIELDS",
+    "DRIVE_FIELDS",
+    "WRENCH_FIELDS",
     "JOINT_FIELDS",
+    "JOINT_STATE_FIELDS",
     "BASE_FIELDS",
     "BASE_MOTION_FIELDS",
     "indexed_name",
@@ -56,15 +64,29 @@ __all__ = [
 
 Expr: TypeAlias = sympy.Expr
 
+#: The six parameters of a frame's transform ``iTj`` (guide eq. 1.3), in the order of
+#: :func:`symoro.core.frames.mdh_matrix`'s arguments.
+TRANSFORM_FIELDS = ("gamma", "b", "alpha", "d", "theta", "r")
+#: The integer fields of a frame: its antecedent a(j), its joint type σj, its actuation μj.
+STRUCTURE_FIELDS = ("ant", "sigma", "mu")
 #: Per-frame fields, in the order of the guide's tables.
-GEOMETRIC_FIELDS = ("ant", "sigma", "mu", "gamma", "b", "alpha", "d", "theta", "r")
+GEOMETRIC_FIELDS = (*STRUCTURE_FIELDS, *TRANSFORM_FIELDS)
+#: The inertia tensor of link j about the origin of frame j, in frame j (its six elements).
+INERTIA_FIELDS = ("XX", "XY", "XZ", "YY", "YZ", "ZZ")
+#: The first moments of link j about the origin of frame j, in frame j.
+MOMENT_FIELDS = ("MX", "MY", "MZ")
+#: The ten standard inertial parameters of link j: inertia, first moments, mass.
+INERTIAL_FIELDS = (*INERTIA_FIELDS, *MOMENT_FIELDS, "M")
+#: The drive of joint j, kept with link j: rotor inertia, Coulomb and viscous friction.
+DRIVE_FIELDS = ("IA", "FS", "FV")
+#: The wrench exerted by link j on the environment: force, then moment about O_j.
+WRENCH_FIELDS = ("FX", "FY", "FZ", "CX", "CY", "CZ")
 #: Per-link dynamic parameters, in frame j (SPEC §2).
-DYNAMIC_FIELDS = (
-    "XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M",
-    "IA", "FS", "FV", "FX", "FY", "FZ", "CX", "CY", "CZ",
-)
+DYNAMIC_FIELDS = (*INERTIAL_FIELDS, *DRIVE_FIELDS, *WRENCH_FIELDS)
+#: The joint state fields a model reads or computes: velocity, acceleration, torque.
+JOINT_STATE_FIELDS = ("QP", "QDP", "GAM")
 #: Per-joint fields.
-JOINT_FIELDS = ("eta", "k", "QP", "QDP", "GAM")
+JOINT_FIELDS = ("eta", "k", *JOINT_STATE_FIELDS)
 #: The base's motion: angular velocity and acceleration, linear velocity and acceleration.
 BASE_MOTION_FIELDS = ("W0", "WP0", "V0", "VP0")
 #: Per-robot vectors, in the order of a ``.par`` file's base section (Z is 4x4, row-major).
@@ -274,7 +296,7 @@ def _check_text(text: str, field: str) -> None:
 
 #: The fields a model may compute (the IDM's GAMj, the DDM's QDPj, the loops' passive QPj):
 #: their symbols are never parameters too.
-_COMPUTED_FIELDS = ("QP", "QDP", "GAM")
+_COMPUTED_FIELDS = JOINT_STATE_FIELDS
 
 
 def _places(robot: "Robot") -> list[tuple[str, int, sympy.Basic]]:
@@ -494,7 +516,7 @@ def _as_structure(value: Structure | int) -> Structure:
 
 
 #: The expression fields of a frame and of a joint (the others are integers).
-_PER_FRAME = tuple(key for key in GEOMETRIC_FIELDS if key not in ("ant", "sigma", "mu"))
+_PER_FRAME = TRANSFORM_FIELDS
 _PER_JOINT = tuple(key for key in JOINT_FIELDS if key != "eta")
 
 

@@ -375,3 +375,40 @@ def test_base_vectors_of_plain_numbers_become_sympy_numbers(key, values):
     # the crash of issue 8: symbol_names read .free_symbols of every component
     assert "th1" in robot.symbol_names()
     assert robot == Robot.serial(2).replace(**{key: stored})
+
+
+# -- the field-name lists are written once, in symoro/robot.py (issue 18, item 4) -------------
+
+#: Literal lists still retyped in the files of another change (delete each line when fixed).
+_RETYPED_NOT_YET = {
+    "dynamics/inertia.py", "identification/grouping.py", "identification/parameters.py",
+    "identification/base_params.py",
+}
+#: The ``.par`` file's frame order (OpenSYMORO's), a fact of the format: a reordering.
+_FILE_ORDERS = {("io/par.py", ("ant", "sigma", "b", "d", "r", "gamma", "alpha", "mu", "theta"))}
+
+
+def test_the_field_name_lists_are_not_retyped():
+    import ast
+    from pathlib import Path
+
+    from symoro import robot as robot_module
+
+    package = Path(robot_module.__file__).parent
+    lists = {name: set(value) for name, value in vars(robot_module).items()
+             if name.endswith("_FIELDS") and not name.startswith("_")}
+    retyped = []
+    for path in sorted(package.rglob("*.py")):
+        relative = path.relative_to(package).as_posix()
+        if relative == "robot.py" or relative in _RETYPED_NOT_YET:
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if not isinstance(node, (ast.Tuple, ast.List, ast.Set)) or len(node.elts) < 3:
+                continue
+            names = tuple(e.value for e in node.elts
+                          if isinstance(e, ast.Constant) and isinstance(e.value, str))
+            if len(names) < len(node.elts) or (relative, names) in _FILE_ORDERS:
+                continue
+            retyped += [f"{relative}:{node.lineno} retypes {name}"
+                        for name, fields in lists.items() if set(names) == fields]
+    assert retyped == []

@@ -37,7 +37,15 @@ from typing import TYPE_CHECKING, Iterable, Sequence
 import sympy
 
 from symoro.io.expr import ExpressionError, format_expression
-from symoro.robot import BASE_MOTION_FIELDS, Robot
+from symoro.robot import (
+    BASE_MOTION_FIELDS,
+    DRIVE_FIELDS,
+    INERTIAL_FIELDS,
+    JOINT_FIELDS,
+    JOINT_STATE_FIELDS,
+    WRENCH_FIELDS,
+    Robot,
+)
 
 if TYPE_CHECKING:
     from symoro.core.model import Model
@@ -54,10 +62,10 @@ _STRUCTURE = {0: "simple (serial)", 1: "tree", 2: "closed loop"}
 _GEOMETRIC_HEADERS = ("j", "a(j)", "&sigma;<sub>j</sub>", "&mu;<sub>j</sub>",
                       "&gamma;<sub>j</sub>", "b<sub>j</sub>", "&alpha;<sub>j</sub>",
                       "d<sub>j</sub>", "&theta;<sub>j</sub>", "r<sub>j</sub>")
-_INERTIAL = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M", "IA", "FS", "FV")
-_WRENCH = ("FX", "FY", "FZ", "CX", "CY", "CZ")
-_JOINT = ("eta", "k", "QP", "QDP", "GAM")
-_JOINT_HEADERS = ("j", "&eta;<sub>j</sub>", "k<sub>j</sub>", "QP", "QDP", "GAM")
+_INERTIAL = (*INERTIAL_FIELDS, *DRIVE_FIELDS)
+_WRENCH = WRENCH_FIELDS
+_JOINT = JOINT_FIELDS
+_JOINT_HEADERS = ("j", "&eta;<sub>j</sub>", "k<sub>j</sub>", *JOINT_STATE_FIELDS)
 
 _STYLE = ("<style>"
           ".symoro-robot table, .symoro-model table {border-collapse: collapse; margin: 2px 0;}"

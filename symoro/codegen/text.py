@@ -37,7 +37,15 @@ from sympy.printing.str import StrPrinter
 
 from symoro import services
 from symoro.codegen.names import float_literal
-from symoro.robot import BASE_MOTION_FIELDS, Robot
+from symoro.robot import (
+    BASE_MOTION_FIELDS,
+    DRIVE_FIELDS,
+    INERTIAL_FIELDS,
+    JOINT_FIELDS,
+    JOINT_STATE_FIELDS,
+    WRENCH_FIELDS,
+    Robot,
+)
 
 if TYPE_CHECKING:
     from symoro.core.model import Model
@@ -45,9 +53,9 @@ if TYPE_CHECKING:
 __all__ = ["print_model", "format_table", "geometric_table", "dynamic_table"]
 
 
-_INERTIAL = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M", "IA", "FS", "FV")
-_WRENCH = ("FX", "FY", "FZ", "CX", "CY", "CZ")
-_JOINT = ("eta", "k", "QP", "QDP", "GAM")
+_INERTIAL = (*INERTIAL_FIELDS, *DRIVE_FIELDS)
+_WRENCH = WRENCH_FIELDS
+_JOINT = JOINT_FIELDS
 _STRUCTURE = {0: "simple", 1: "tree", 2: "closed loop"}
 
 
@@ -111,7 +119,7 @@ def _dynamic_symbols(robot: "Robot") -> set[sympy.Symbol]:
         for key in (*_INERTIAL, *_WRENCH):
             found |= getattr(link, key).free_symbols
     for joint in robot.joints:
-        for key in ("QP", "QDP", "GAM"):
+        for key in JOINT_STATE_FIELDS:
             found |= getattr(joint, key).free_symbols
     return found
 

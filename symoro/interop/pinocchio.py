@@ -36,7 +36,7 @@ import sympy
 from symoro.core.frames import mdh_matrix
 from symoro.core.parallel_axis import inertia_about_com
 from symoro.io.urdf_mdh import save_urdf
-from symoro.robot import Robot
+from symoro.robot import MOMENT_FIELDS, TRANSFORM_FIELDS, Robot
 
 if TYPE_CHECKING:
     from symoro.io.urdf_mdh import UrdfMapping
@@ -119,7 +119,7 @@ def to_pinocchio(robot: Robot, values: Mapping[str, float] | None = None) -> Pin
         frame, link = robot.frame(j), robot.link(j)
         at_zero = {frame.q: sympy.Integer(0)} if frame.q is not None else {}
         parameters = [_number(getattr(frame, key).xreplace(at_zero), f"{key}, frame {j}")
-                      for key in ("gamma", "b", "alpha", "d", "theta", "r")]
+                      for key in TRANSFORM_FIELDS]
         placement = offset[frame.ant] @ mdh_matrix(*parameters)
         if frame.sigma == 2:
             joint_of[j], offset[j] = joint_of[frame.ant], placement
@@ -133,7 +133,7 @@ def to_pinocchio(robot: Robot, values: Mapping[str, float] | None = None) -> Pin
         mass = _number(link.M, f"M, link {j}")
         if mass > 0:
             com = np.array([_number(getattr(link, k), f"{k}, link {j}")
-                            for k in ("MX", "MY", "MZ")]) / mass
+                            for k in MOMENT_FIELDS]) / mass
             inertia_o = np.array([[_number(x, f"inertia, link {j}") for x in row]
                                   for row in link.inertia.tolist()])
             inertia_c = inertia_about_com(mass, com, inertia_o)

@@ -56,6 +56,10 @@ from symoro.robot import (
     BASE_FIELDS,
     BASE_MOTION_FIELDS,
     DYNAMIC_FIELDS,
+    GEOMETRIC_FIELDS,
+    JOINT_FIELDS,
+    STRUCTURE_FIELDS,
+    TRANSFORM_FIELDS,
     Robot,
     RobotError,
     check_sizes,
@@ -74,16 +78,16 @@ MAX_BYTES = 10_000_000
 
 # -- the keys ------------------------------------------------------------------------------
 _HEADER_KEYS = ("NL", "NJ", "NF", "Type", "is_floating", "is_mobile")
-#: Per-frame lists in the order OpenSYMORO writes them.
+#: Per-frame lists in the order OpenSYMORO writes them (:data:`GEOMETRIC_FIELDS` reordered).
 _FRAME_KEYS = ("ant", "sigma", "b", "d", "r", "gamma", "alpha", "mu", "theta")
-#: Per-link lists in the order of the SYMORO+ file (guide §5.4.1): IA, FV, FS, then the wrench.
-_LINK_KEYS = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M",
-              "IA", "FV", "FS", "FX", "FY", "FZ", "CX", "CY", "CZ")
-_JOINT_KEYS = ("eta", "k", "QP", "QDP", "GAM")
+#: Per-link lists in the order of the SYMORO+ file (guide §5.4.1): IA, FV, FS, then the wrench
+#: (the order of :data:`DYNAMIC_FIELDS` with FS and FV swapped).
+_LINK_KEYS = tuple({"FS": "FV", "FV": "FS"}.get(key, key) for key in DYNAMIC_FIELDS)
+_JOINT_KEYS = JOINT_FIELDS
 _ALL_KEYS = _HEADER_KEYS + _FRAME_KEYS + _LINK_KEYS + _JOINT_KEYS + BASE_FIELDS
 #: Case-insensitive lookup: no two keys differ only by case (``M``/``mu``, ``G``/``gamma``…).
 _CANONICAL = {key.lower(): key for key in _ALL_KEYS}
-assert set(DYNAMIC_FIELDS) == set(_LINK_KEYS)
+assert set(DYNAMIC_FIELDS) == set(_LINK_KEYS) and set(GEOMETRIC_FIELDS) == set(_FRAME_KEYS)
 
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _ROBOTNAME = re.compile(r"robotname\s*=\s*(?:'([^'\n]*)'|\"([^\"\n]*)\")", re.IGNORECASE)
@@ -518,9 +522,9 @@ class _Reader:
         def frame(i: int) -> str:
             return f"frame {i + 1}"
 
-        ant, sigma, mu = (self.int_column(key, nf, "NF", frame) for key in ("ant", "sigma", "mu"))
+        ant, sigma, mu = (self.int_column(key, nf, "NF", frame) for key in STRUCTURE_FIELDS)
         gamma, b, alpha, d, theta, r = (self.column(key, nf, "NF", frame)
-                                        for key in ("gamma", "b", "alpha", "d", "theta", "r"))
+                                        for key in TRANSFORM_FIELDS)
         if sigma is None:  # SYMORO's new robot: revolute joints, fixed loop frames
             sigma = [0] * nj + [2] * (nf - nj)
         n_links = nl + 1 - self.first_link

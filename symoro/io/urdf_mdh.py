@@ -98,7 +98,17 @@ from symoro.io.urdf import (
     format_urdf,
     parse_urdf,
 )
-from symoro.robot import DYNAMIC_FIELDS, Robot, RobotError, indexed_name
+from symoro.robot import (
+    DRIVE_FIELDS,
+    DYNAMIC_FIELDS,
+    INERTIA_FIELDS,
+    MOMENT_FIELDS,
+    TRANSFORM_FIELDS,
+    WRENCH_FIELDS,
+    Robot,
+    RobotError,
+    indexed_name,
+)
 
 __all__ = ["UrdfMapping", "UrdfWarning", "LinkPlacement", "JointLimit", "read_urdf",
            "load_urdf", "save_urdf", "urdf_document", "STANDARD_GRAVITY", "FIXED_FRAME_TOL",
@@ -528,8 +538,8 @@ def _geometry(tree: _Tree, frames: list[tuple[int, int, tuple[float, ...]]],
               numbers: _Numbers) -> dict[str, list[Any]]:
     """The geometric columns from (antecedent, σ, constants) of each frame."""
     # Any: ant and sigma hold ints, the other columns expressions
-    columns: dict[str, list[Any]] = {k: [] for k in ("ant", "sigma", "gamma", "b", "alpha", "d",
-                                                "theta", "r")}
+    columns: dict[str, list[Any]] = {k: [] for k in ("ant", "sigma",
+                                                                  *TRANSFORM_FIELDS)}
     for j, (ant, sigma, (gamma, b, alpha, d, theta, r)) in enumerate(frames, start=1):
         # an offset is not named like the joint variable (th…, r…): OTj, ORj
         theta_value = numbers.angle("OT" if sigma == 0 else "TH", j, theta)
@@ -549,8 +559,9 @@ def _geometry(tree: _Tree, frames: list[tuple[int, int, tuple[float, ...]]],
     return columns
 
 
-_INERTIA_KEYS = (("XX", 0, 0), ("XY", 0, 1), ("XZ", 0, 2), ("YY", 1, 1), ("YZ", 1, 2),
-                 ("ZZ", 2, 2))
+#: (field, row, column) of the inertia tensor's upper triangle (:attr:`Link.inertia`).
+_INERTIA_KEYS = tuple((key, row, col) for key, (row, col) in zip(
+    INERTIA_FIELDS, ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)), strict=True))
 
 
 def _about_origin(inertial: UrdfInertial, offset: np.ndarray
@@ -589,17 +600,16 @@ def _dynamics(tree: _Tree, nf: int, placements: dict[str, LinkPlacement], tol: f
             columns[key].append(numbers.named(key, j, 0.0 if small else
                                               _on_grid(value, scale)))
         first = float(np.abs(moment[j]).max())
-        for key, value in zip(("MX", "MY", "MZ"), moment[j], strict=True):
+        for key, value in zip(MOMENT_FIELDS, moment[j], strict=True):
             small = m == 0 or abs(value) <= tol * m
             columns[key].append(numbers.named(key, j, 0.0 if small else
                                               _on_grid(value, first)))
         columns["M"].append(numbers.named("M", j, _clean(m)))
         joint = joints.get(j)
-        for key, value in (("IA", joint.armature if joint else 0.0),
-                           ("FS", joint.friction if joint else 0.0),
-                           ("FV", joint.damping if joint else 0.0)):
+        drive = (joint.armature, joint.friction, joint.damping) if joint else (0.0,) * 3
+        for key, value in zip(DRIVE_FIELDS, drive, strict=True):  # IA, FS, FV
             columns[key].append(numbers.named(key, j, _clean(value)))
-        for key in ("FX", "FY", "FZ", "CX", "CY", "CZ"):
+        for key in WRENCH_FIELDS:
             columns[key].append(sympy.Integer(0))
     return columns
 
@@ -763,7 +773,7 @@ def _world_placement(robot: Robot) -> np.ndarray:
 def _link_inertial(robot: Robot, j: int) -> UrdfInertial | None:
     link = robot.link(j)
     m = _number(link.M, f"M, link {j}")
-    ms = np.array([_number(getattr(link, k), f"{k}, link {j}") for k in ("MX", "MY", "MZ")])
+    ms = np.array([_number(getattr(link, k), f"{k}, link {j}") for k in MOMENT_FIELDS])
     J = np.array([[_number(x, f"inertia, link {j}") for x in row]
                   for row in link.inertia.tolist()])
     if m == 0 and np.any(ms):
@@ -800,7 +810,7 @@ def urdf_document(robot: Robot, values: Mapping[str, float] | None = None, *,
         j = frame.j
         at_zero = {frame.q: sympy.Integer(0)} if frame.q is not None else {}
         constants = [_number(getattr(frame, key).xreplace(at_zero), f"{key}, frame {j}")
-                     for key in ("gamma", "b", "alpha", "d", "theta", "r")]
+                     for key in TRANSFORM_FIELDS]
         links[names[j]] = UrdfLink(names[j], inertial=_link_inertial(robot, j))
         link = robot.link(j)
         kind = ("revolute", "prismatic", "fixed")[frame.sigma]

@@ -52,6 +52,7 @@ from symoro.robot import (
     DYNAMIC_FIELDS,
     GEOMETRIC_FIELDS,
     JOINT_FIELDS,
+    STRUCTURE_FIELDS,
     Frame,
     Joint,
     Link,
@@ -69,7 +70,7 @@ __all__ = ["RobotEditor", "new_robot", "CellKey"]
 #: base, index is the component (0-based) and field the vector ("G", "Z", "W0"…).
 CellKey = tuple[str, Any, str]
 
-_INTEGER_FIELDS = {"ant", "sigma", "mu", "eta"}
+_INTEGER_FIELDS = {*STRUCTURE_FIELDS, "eta"}
 _BASE_SIZES = {name: 16 if name == "Z" else 3 for name in BASE_FIELDS}
 # Invalid cells get this class; the rule lives in the editor (an HTML widget's <style>), so
 # that the hundreds of cells share one Layout and one style model instead of one each.

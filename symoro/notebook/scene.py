@@ -60,7 +60,7 @@ from symoro.io.urdf import UrdfError, UrdfVisual, resolve_mesh
 from symoro.io.urdf_mdh import UrdfMapping, UrdfWarning
 from symoro.notebook.stl import StlError, stl_triangles, stl_with_normals
 from symoro.numeric.kinematics import FrameKinematics
-from symoro.robot import Robot
+from symoro.robot import TRANSFORM_FIELDS, Robot
 from symoro.runtime.values import MissingValueError, number
 
 __all__ = ["RobotScene", "SceneRecorder", "ViewerError", "FrameVisual", "frame_geometry",
@@ -223,7 +223,7 @@ def frame_geometry(robot: Robot, values: Mapping[str, float]) -> dict[int, dict[
         zero = {q: sympy.Integer(0)} if q is not None else {}
         try:
             p = {key: number(getattr(frame, key).xreplace(zero), values, f"{key}, {where}")
-                 for key in ("gamma", "b", "alpha", "d", "theta", "r")}
+                 for key in TRANSFORM_FIELDS}
         except MissingValueError as exc:
             raise ViewerError(str(exc)) from None
         b_end = np.array([0.0, 0.0, p["b"]])
