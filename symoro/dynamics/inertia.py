@@ -55,7 +55,7 @@ from symoro.core.frames import FrameGeometry, cross, skew
 from symoro.core.model import Model
 from symoro.deprecation import module_getattr
 from symoro.dynamics.tree import tree_children, tree_links
-from symoro.robot import Robot, indexed_name
+from symoro.robot import INERTIA_FIELDS, Robot, indexed_name
 
 __all__ = ["tree_inertia_matrix", "solve_symmetric", "inertia_entries", "CompositeLink",
            "composite_links", "composite_link", "rotate_symmetric", "transfer", "BASE_COORDINATES"]
@@ -71,7 +71,7 @@ __getattr__ = module_getattr("symoro.dynamics.inertia", {
 BASE_COORDINATES = ("vx", "vy", "vz", "wx", "wy", "wz")
 
 _PAIRS = {"z": (0, 1), "x": (1, 2)}
-_INERTIA_NAMES = ("XX", "XY", "XZ", "YY", "YZ", "ZZ")
+_INERTIA_NAMES = INERTIA_FIELDS
 _INDEX = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 

@@ -81,7 +81,7 @@ from symoro.parameters.standard import (
     check_identifiable_robot,
     standard_parameters,
 )
-from symoro.robot import Robot, RobotWarning, indexed_name
+from symoro.robot import MOMENT_FIELDS, Robot, RobotWarning, indexed_name
 
 __all__ = ["base_parameters", "base_robot"]
 
@@ -356,7 +356,7 @@ def _first_link_rules(robot: Robot, slots: _Slots, info: dict[int, _LinkInfo],
     g = sympy.Matrix(robot.G)
     if link.kind == "C0":
         slots.eliminate(f"link {j} only translates (rule 7, omega = 0)", j,
-                        ("MX", "MY", "MZ"))
+                        MOMENT_FIELDS)
         if frame.sigma == 1 and info.get(i, _LinkInfo("C0", still=True)).still \
                 and is_zero(g.dot(link.R0 * _EZ)):
             slots.move(f"prismatic joint {j} on a still link, perpendicular to gravity "

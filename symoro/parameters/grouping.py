@@ -31,13 +31,11 @@ from typing import Iterable, Mapping
 import sympy
 
 from symoro.core.frames import axis_rotation, elementary_matrix, frame_matrix
-from symoro.robot import Frame
+from symoro.robot import INERTIA_FIELDS, MOMENT_FIELDS, Frame
 
 __all__ = ["body_matrix", "frame_rotation", "frame_position", "is_zero", "clean",
            "INERTIA_FIELDS", "MOMENT_FIELDS", "TOLERANCE"]
 
-INERTIA_FIELDS = ("XX", "XY", "XZ", "YY", "YZ", "ZZ")
-MOMENT_FIELDS = ("MX", "MY", "MZ")
 _INDEX = {"XX": (0, 0), "XY": (0, 1), "XZ": (0, 2), "YY": (1, 1), "YZ": (1, 2),
           "ZZ": (2, 2)}
 

@@ -30,17 +30,17 @@ from typing import Iterable, Mapping, Sequence
 
 import sympy
 
-from symoro.robot import Robot, indexed_name
+from symoro.robot import DRIVE_FIELDS, INERTIAL_FIELDS, WRENCH_FIELDS, Robot, indexed_name
 
 __all__ = ["INERTIAL", "JOINT_PARAMETERS", "Parameter", "standard_parameters",
            "parameter_robot", "without_wrench", "check_identifiable_robot"]
 
 #: The inertial parameters of a link, in the order of guide eq. (3.71).
-INERTIAL = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M")
+INERTIAL = INERTIAL_FIELDS
 #: The joint parameters: rotor inertia and friction (guide eq. 3.55).
-JOINT_PARAMETERS = ("IA", "FS", "FV")
+JOINT_PARAMETERS = DRIVE_FIELDS
 
-_WRENCH = ("FX", "FY", "FZ", "CX", "CY", "CZ")
+_WRENCH = WRENCH_FIELDS
 
 
 @dataclass(frozen=True)
