@@ -5,12 +5,12 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 LAB_ARGS ?=
 
-.PHONY: lab test test-fast lint notebooks student bench clean
+.PHONY: lab test test-fast lint notebooks student bench docs clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[notebook,test,robots]"
+	$(BIN)/python -m pip install --quiet -e ".[notebook,test,robots,docs]"
 	touch $(STAMP)
 
 lab: $(STAMP)
@@ -24,6 +24,7 @@ test: lint
 	$(BIN)/python -m pytest --doctest-modules symoro -n 2
 	$(BIN)/python -m pytest --nbval notebooks --nbval-current-env -n 2 --dist loadfile \
 		--nbval-sanitize-with notebooks/nbval_sanitize.cfg -p no:cacheprovider -o addopts=""
+	$(MAKE) docs
 
 # ruff (pyflakes, pycodestyle, isort, bugbear, mccabe <= 12) and mypy (strict on the core,
 # the file formats and the robot description).
@@ -48,5 +49,9 @@ student: $(STAMP)
 bench: $(STAMP)
 	for b in benchmarks/bench_*.py; do $(BIN)/python $$b || exit 1; done
 
+# The API reference and the tutorials as HTML in docs/_build/html; any warning fails it.
+docs: $(STAMP)
+	$(BIN)/sphinx-build -W --keep-going -n -E -b html docs docs/_build/html
+
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) build *.egg-info docs/_build docs/_generated

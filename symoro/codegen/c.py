@@ -16,8 +16,8 @@ Where the model computes both the sine and the cosine of one angle (``S1 = sin(t
 ``static inline`` function of the file that calls the C library's ``sincos`` when it is
 declared (glibc with ``_GNU_SOURCE``) and ``sin`` then ``cos`` otherwise, so the file stays
 portable C99 and its values are the library's, like those of ``evaluate`` and of the NumPy
-backend.  Compiled with ``-DSYMORO_SERIES_TRIG``, it computes them itself for |x| < 10⁵:
-x reduced to t = x − k π/2 (|t| ≤ π/4, π/2 in two parts, Cody–Waite), then the Taylor
+backend.  Compiled with ``-DSYMORO_SERIES_TRIG``, it computes them itself for ``|x| < 10⁵``:
+x reduced to t = x − k π/2 (``|t| ≤ π/4``, π/2 in two parts, Cody–Waite), then the Taylor
 series of sin t and cos t (truncated below 10⁻¹⁷), about 1 ulp from the exact values, the
 same bits on every platform (plain IEEE operations; ``-std=c99`` keeps GCC from contracting
 them into fused multiply-adds) and at about half the cost of glibc's ``sincos``, where the

@@ -86,7 +86,7 @@ class FourierTrajectory:
         return out
 
     def amplitudes(self, points: int = 400) -> tuple[Array, Array, Array]:
-        """Max of |q − q0|, |q̇|, |q̈| over one period, per joint."""
+        """Max of ``|q − q0|``, ``|q̇|``, ``|q̈|`` over one period, per joint."""
         q, qd, qdd = self.evaluate(np.linspace(0.0, self.period, points, endpoint=False))
         return (np.max(np.abs(q - self.offset[:, None]), axis=1),
                 np.max(np.abs(qd), axis=1), np.max(np.abs(qdd), axis=1))
