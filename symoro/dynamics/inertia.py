@@ -243,9 +243,9 @@ def inertia_matrix(robot: Robot, *, tree: bool = False) -> Model:
     """The inertia matrix A(q) of the tree by composite links [inm] (guide §3.6.1).
 
     The rotor inertias are on the diagonal (``Ajj += IAj``).  For a closed-loop robot this is
-    the matrix projected on the active joints, :func:`~symoro.dynamics.closed_loop.closed_loop_inertia_matrix`
-    (guide eq. 4.48), unless ``tree`` asks for the matrix of the
-    equivalent tree (guide §5.7.3).
+    the matrix projected on the active joints, :func:`closed_loop_inertia_matrix`
+    (guide eq. 4.48), unless ``tree`` asks for the matrix of the equivalent tree
+    (guide §5.7.3).
 
     Parameters
     ----------
