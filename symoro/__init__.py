@@ -11,6 +11,8 @@ LaTeX, Python, C or Matlab and evaluates numerically.
 (4, 4)
 """
 
+import importlib.metadata
+
 from symoro import notebook, robots  # notebook is light: its widgets load on first use
 from symoro.core.budget import Budget, BudgetError
 from symoro.core.model import Model
@@ -92,4 +94,8 @@ __all__ = [
     "filtered_model", "identify", "IdentificationWarning", "excitation",
 ]
 
-__version__ = "0.1.0"
+# The version is written once, in pyproject.toml; the installed metadata carries it.
+try:
+    __version__ = importlib.metadata.version("symoro")
+except importlib.metadata.PackageNotFoundError:  # a source tree on sys.path, not installed
+    __version__ = "0+unknown"
