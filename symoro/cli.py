@@ -289,7 +289,14 @@ def _one_line(error: BaseException) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command; returns the exit status (0 done, 2 a user error)."""
+    """Run the command; returns the exit status (0 done, 2 a user error).
+
+    Examples
+    --------
+    >>> from symoro.cli import main
+    >>> main(["fgm", "planar2r", "-o", "/dev/null"])
+    0
+    """
     parser = _parser()
     try:
         args = parser.parse_args(argv)

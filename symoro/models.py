@@ -395,7 +395,14 @@ if len(MODELS) != len(_ALL):  # pragma: no cover - a registry bug, caught on imp
 
 
 def model_spec(name: str) -> ModelSpec:
-    """The model called ``name``; :class:`KeyError` naming the models if there is none."""
+    """The model called ``name``; :class:`KeyError` naming the models if there is none.
+
+    Examples
+    --------
+    >>> from symoro.models import model_spec
+    >>> model_spec("idm").name
+    'idm'
+    """
     spec = MODELS.get(name)
     if spec is None:
         raise KeyError(f"unknown model {name!r} (models: {', '.join(MODELS)})")
@@ -403,12 +410,26 @@ def model_spec(name: str) -> ModelSpec:
 
 
 def menu_entries(menu: str | None = None) -> tuple[ModelSpec, ...]:
-    """The models with a menu entry (of ``menu``, or of every menu), in the menus' order."""
+    """The models with a menu entry (of ``menu``, or of every menu), in the menus' order.
+
+    Examples
+    --------
+    >>> from symoro.models import menu_entries
+    >>> len(menu_entries("Geometric"))
+    6
+    """
     return tuple(spec for spec in MODELS.values()
                  if spec.menu is not None and (menu is None or spec.menu == menu))
 
 
 def dynamic_model_names() -> frozenset[str]:
     """``Model.name`` of the models that use the dynamic parameters (their listings show the
-    dynamic tables)."""
+    dynamic tables).
+
+    Examples
+    --------
+    >>> from symoro.models import dynamic_model_names
+    >>> "idm" in dynamic_model_names()
+    True
+    """
     return frozenset(spec.model_name for spec in MODELS.values() if spec.dynamic)

@@ -116,7 +116,14 @@ class RobotWarning(UserWarning):
 
 
 class Structure(IntEnum):
-    """The ``Type`` of a ``.par`` file."""
+    """The ``Type`` of a ``.par`` file.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.robots.load("sr400").structure.name
+    'CLOSED_LOOP'
+    """
 
     SIMPLE = 0
     TREE = 1
@@ -254,6 +261,14 @@ def symbol_name_problem(name: str) -> str | None:
 
     >>> symbol_name_problem("th1") is None, symbol_name_problem("a b")
     (True, "'a b' is not an identifier (ASCII letters, digits and _)")
+
+    Examples
+    --------
+    >>> from symoro.robot import symbol_name_problem
+    >>> symbol_name_problem("th1") is None
+    True
+    >>> symbol_name_problem("a b")
+    "'a b' is not an identifier (ASCII letters, digits and _)"
     """
     if not (name.isascii() and name.isidentifier()):
         return f"{name!r} is not an identifier (ASCII letters, digits and _)"
@@ -339,6 +354,12 @@ def indexed_name(base: str, *indices: int, wide: bool = False) -> str:
 
     >>> indexed_name("W", 3, 2), indexed_name("W", 3, 12, wide=True)
     ('W32', 'W3_12')
+
+    Examples
+    --------
+    >>> from symoro.robot import indexed_name
+    >>> indexed_name("W", 3, 2), indexed_name("W", 12, 2, wide=True)
+    ('W32', 'W12_2')
     """
     if not indices:
         return base
@@ -349,7 +370,15 @@ def indexed_name(base: str, *indices: int, wide: bool = False) -> str:
 
 @dataclass(frozen=True)
 class Frame:
-    """Frame j of the MDH table (guide §1.3–1.5)."""
+    """Frame j of the MDH table (guide §1.3–1.5).
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> frame = sm.robots.load("planar2r").frames[1]
+    >>> frame.j, frame.ant, frame.d, frame.theta
+    (2, 1, L1, th2)
+    """
 
     j: int
     ant: int
@@ -393,7 +422,15 @@ def _joint_symbol(value: Expr, sigma: int) -> sympy.Symbol | None:
 
 @dataclass(frozen=True)
 class Link:
-    """Dynamic parameters of link j, all expressed in frame j (SPEC §2)."""
+    """Dynamic parameters of link j, all expressed in frame j (SPEC §2).
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> link = sm.robots.load("planar2r").links[0]
+    >>> link.j, link.M, link.ZZ
+    (1, M1, ZZ1)
+    """
 
     j: int
     XX: Expr
@@ -443,7 +480,15 @@ class Link:
 
 @dataclass(frozen=True)
 class Joint:
-    """Joint j: flexibility and the joint velocity, acceleration and torque symbols."""
+    """Joint j: flexibility and the joint velocity, acceleration and torque symbols.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> joint = sm.robots.load("planar2r").joints[0]
+    >>> joint.QP, joint.QDP, joint.GAM
+    (QP1, QDP1, GAM1)
+    """
 
     j: int
     eta: int
@@ -587,6 +632,13 @@ class Robot:
     Build one with :meth:`Robot.serial`, :meth:`Robot.from_table`, :func:`symoro.load_par` or
     :func:`symoro.robots.load`; derive variants with :meth:`replace_frame`,
     :meth:`replace_link`, :meth:`replace_joint` and :meth:`subs`.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> robot = sm.robots.load("planar2r")
+    >>> robot.nl, robot.nj, robot.nf, robot.structure.name
+    (2, 2, 2, 'SIMPLE')
     """
 
     name: str

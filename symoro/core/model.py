@@ -65,6 +65,13 @@ class Model:
         for a transform, n×1 for torques, n×n for an inertia matrix…
     robot:
         The robot the model was built for (for listings), or None.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> model = sm.fast_dgm(sm.robots.load("planar2r"))
+    >>> model.result.shape, model.ops()
+    ((4, 4), OpCount(add=2, mul=2, func=4))
     """
 
     name: str

@@ -27,7 +27,14 @@ __all__ = ["OpCount", "count_ops", "count_equations"]
 
 @dataclass(frozen=True)
 class OpCount:
-    """Numbers of additions, multiplications and function calls."""
+    """Numbers of additions, multiplications and function calls.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.OpCount(add=1, mul=2) + sm.OpCount(func=1)
+    OpCount(add=1, mul=2, func=1)
+    """
 
     add: int = 0
     mul: int = 0
@@ -53,7 +60,16 @@ def _is_reciprocal(e: sympy.Basic) -> bool:
 
 
 def count_ops(expr: sympy.Basic) -> OpCount:
-    """Count the operations needed to evaluate ``expr`` once, as written."""
+    """Count the operations needed to evaluate ``expr`` once, as written.
+
+    Examples
+    --------
+    >>> import sympy
+    >>> import symoro as sm
+    >>> a, b = sympy.symbols("a b")
+    >>> sm.count_ops(a * b + sympy.sin(a))
+    OpCount(add=1, mul=1, func=1)
+    """
     add = mul = func = 0
     stack = [(expr, False)]
     while stack:

@@ -150,6 +150,12 @@ def closed_loop_idm(robot: Robot) -> Model:
     Model
         Outputs ``GAMa`` for the active joints (``robot.active_joints``); the tree torques are
         the intermediate variables ``GTj``.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.closed_loop_idm(sm.robots.load("sr400")).result.shape
+    (6, 1)
     """
     check_fixed_base(robot, "closed_loop_idm")
     ckel = _constraints(robot)

@@ -61,6 +61,13 @@ def rigid_robot(robot: Robot) -> Robot:
     >>> import symoro as sm
     >>> any(j.eta for j in rigid_robot(sm.robots.load("highspeed")).joints)
     False
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> flexible = sm.robots.load("highspeed")
+    >>> [joint.eta for joint in sm.rigid_robot(flexible).joints][:2]
+    [0, 0]
     """
     for j in flexible_joints(robot):
         robot = robot.replace_joint(j, eta=0)

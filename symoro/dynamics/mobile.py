@@ -134,6 +134,12 @@ def wheels(robot: Robot, joints: Sequence[int] | None = None,
     >>> import symoro as sm
     >>> [w.radius for w in wheels(sm.robots.load("mobile"))]
     [RW, RW, RW]
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> len(sm.wheels(sm.robots.load("mobile")))
+    3
     """
     h = ground_height(robot)
     found = []
@@ -610,6 +616,12 @@ def mobile_idm(robot: Robot) -> Model:
     -------
     Model
         Outputs ``GAMa`` for the actuated joints; ``result`` their column.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.mobile_idm(sm.robots.load("mobile")).outputs[:2]
+    (GAM2, GAM3)
     """
     names = [indexed_name("GAM", a, wide=robot.wide) for a in robot.active_joints]
     es, kin = _system(robot, names)

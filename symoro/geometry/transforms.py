@@ -120,6 +120,12 @@ def dgm(robot: Robot, frames: Sequence[int] | int | None = None, *,
     >>> import symoro as sm
     >>> sm.dgm(sm.robots.load("rx90")).result.shape
     (4, 4)
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.dgm(sm.robots.load("planar2r")).result.shape
+    (4, 4)
     """
     es = new_system(robot)
     base = WORLD if world else 0
@@ -141,6 +147,13 @@ def fast_dgm(robot: Robot, i: int = 0, j: int | None = None) -> Model:
     >>> model = sm.fast_dgm(sm.robots.load("rx90"))
     >>> model.ops().mul < sm.transform(sm.robots.load("rx90"), 0, 6).ops().mul
     True
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> model = sm.fast_dgm(sm.robots.load("planar2r"))
+    >>> model.result.shape
+    (4, 4)
     """
     if j is None:
         j = robot.terminal_frames[0]

@@ -57,6 +57,12 @@ def velocities(robot: Robot) -> Model:
     Model
         ``result`` is 6 × NL: column j is ``(V1j, V2j, V3j, W1j, W2j, W3j)`` (V then ω, as
         in the Jacobian).
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.velocities(sm.robots.load("planar2r")).outputs[:3]
+    (W31, W32, V12)
     """
     es = new_system(robot)
     state = LinkRecursion(es, robot, velocity=True, accelerations=False,
@@ -109,6 +115,12 @@ def jdot_qdot(robot: Robot, n: int | None = None, i: int | None = None) -> Model
     Model
         ``result`` is 6 × 1: ``(VPJ; WPJ)`` of frame n in frame i (V̇ then ω̇), so that
         ``[iV̇n; iω̇n] = iJn q̈ + result``.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.jdot_qdot(sm.robots.load("planar2r")).result.shape
+    (6, 1)
     """
     n = robot.terminal_frames[0] if n is None else int(n)
     i = n if i is None else int(i)

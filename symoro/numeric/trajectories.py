@@ -38,6 +38,14 @@ def quintic(q0: Sequence[float], q1: Sequence[float], t: Array,
     >>> q, qd, qdd = quintic([0.0], [2.0], np.array([0.0, 0.5, 1.0]))
     >>> q.round(6).tolist(), qd[0, [0, -1]].tolist()
     ([[0.0, 1.0, 2.0]], [0.0, 0.0])
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from symoro.numeric import quintic
+    >>> q, qd, qdd = quintic([0.0], [1.0], np.array([0.0, 0.5, 1.0]))
+    >>> q
+    array([[0. , 0.5, 1. ]])
     """
     t = np.asarray(t, dtype=float)
     duration = t[-1] - t[0]

@@ -49,6 +49,13 @@ def number(expr: object, values: Mapping[str, float], where: str) -> float:
 
     ``None`` counts as zero (an empty cell of a table).  Raises :class:`MissingValueError`
     naming ``where`` and every symbol without a value.
+
+    Examples
+    --------
+    >>> import sympy
+    >>> from symoro.numeric import number
+    >>> number(2 * sympy.Symbol("L"), {"L": 1.5}, "an example")
+    3.0
     """
     if expr is None:
         return 0.0

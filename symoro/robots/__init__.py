@@ -51,7 +51,14 @@ _NAMES = ("rx90", "stanford", "sr400", "akr3000", "planar2r", "highspeed", "mobi
 
 
 def names() -> list[str]:
-    """The names of the sample robots, default (``rx90``) first."""
+    """The names of the sample robots, default (``rx90``) first.
+
+    Examples
+    --------
+    >>> from symoro import robots
+    >>> robots.names()[:3]
+    ['rx90', 'stanford', 'sr400']
+    """
     return list(_NAMES)
 
 
@@ -68,6 +75,12 @@ def path(name: str = "rx90") -> Path:
 
     >>> path("rx90").name
     'rx90.par'
+
+    Examples
+    --------
+    >>> from symoro import robots
+    >>> robots.path("rx90").name
+    'rx90.par'
     """
     return Path(str(resources.files(__name__).joinpath(f"{_canonical(name)}.par")))
 
@@ -79,6 +92,12 @@ def load(name: str = "rx90") -> Robot:
     <Robot 'RX90': simple, NL=6, NJ=6, NF=6>
     >>> load("mobile").link(0).M
     M0
+
+    Examples
+    --------
+    >>> from symoro import robots
+    >>> robots.load("rx90").nj
+    6
     """
     return load_par(path(name))
 
@@ -92,6 +111,12 @@ def values(name: str = "rx90") -> dict[str, float]:
     >>> robot = load("planar2r").subs(values("planar2r"))
     >>> robot.frame(2).d, robot.G
     (0.500000000000000, (0, -9.81000000000000, 0))
+
+    Examples
+    --------
+    >>> from symoro import robots
+    >>> sorted(robots.values("planar2r"))[:3]
+    ['CX1', 'CX2', 'CY1']
     """
     text = resources.files(__name__).joinpath(f"{_canonical(name)}.json").read_text(
         encoding="utf-8")
