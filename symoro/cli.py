@@ -8,7 +8,8 @@
 
 ROBOT is a ``.par`` file, a ``.urdf`` file or the name of a sample robot (``symoro list``
 names them).  The model is pruned of equations no output needs (unless ``--no-prune``),
-printed to FILE or to the standard output, and its operation count (SPEC §4) goes to the
+printed to FILE or to the standard output, and its operation count (docs, Theory: counting
+operations) goes to the
 standard error.  ``symoro base ROBOT`` prints the base inertial parameters and their
 regrouping relations; with ``-o FILE.par`` it writes the robot of base parameters instead.
 Errors a user can make (a bad file, an unknown model or robot, a bad frame) end with one line

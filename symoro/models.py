@@ -300,7 +300,7 @@ _ALL: tuple[ModelSpec, ...] = (
     ModelSpec("posture", "posture_kinematics", "posture (x, y, theta) kinematics of a "
               "mobile robot", menu="Kinematic", label="Posture kinematics (mobile robot)",
               applies=_mobile, model_name="mobile"),
-    # Dynamic (guide §5.7; seed §IV)
+    # Dynamic (guide §5.7; paper §IV)
     ModelSpec("idm", "idm", "inverse dynamic model (Newton-Euler)", dynamic=True,
               base="base", menu="Dynamic", label="Inverse dynamic model (Newton-Euler)"),
     ModelSpec("inm", "inertia_matrix", "inertia matrix A", dynamic=True, base=BASE_ROBOT,

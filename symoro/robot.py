@@ -56,7 +56,7 @@ Expr: TypeAlias = sympy.Expr
 
 #: Per-frame fields, in the order of the guide's tables.
 GEOMETRIC_FIELDS = ("ant", "sigma", "mu", "gamma", "b", "alpha", "d", "theta", "r")
-#: Per-link dynamic parameters, in frame j (SPEC §2).
+#: Per-link dynamic parameters, in frame j (guide §3.2; paper §III-B).
 DYNAMIC_FIELDS = (
     "XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M",
     "IA", "FS", "FV", "FX", "FY", "FZ", "CX", "CY", "CZ",
@@ -422,7 +422,7 @@ def _joint_symbol(value: Expr, sigma: int) -> sympy.Symbol | None:
 
 @dataclass(frozen=True)
 class Link:
-    """Dynamic parameters of link j, all expressed in frame j (SPEC §2).
+    """Dynamic parameters of link j, all expressed in frame j (guide §3.2; paper §III-B).
 
     Examples
     --------

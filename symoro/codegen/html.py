@@ -7,7 +7,8 @@ base (Z, gravity, base velocity and acceleration, guide §5.4.1.3).
 
 A :class:`~symoro.core.model.Model` shows its equations as a LaTeX ``aligned`` block inside
 ``$$ … $$`` (typeset by MathJax in JupyterLab).  Long models show their first equations, the
-operation count (SPEC §4), and the whole listing inside an HTML ``<details>`` element.
+operation count (docs, Theory: counting operations), and the whole listing inside an HTML
+``<details>`` element.
 
 These are printers like the others of :mod:`symoro.codegen`: ``Robot._repr_html_`` and
 ``Model._repr_html_`` / ``Model._repr_latex_`` call them, and the notebook layer
@@ -145,7 +146,7 @@ def robot_html(robot: "Robot") -> str:
 
 
 def ops_text(model: "Model") -> str:
-    """``"24 multiplications, 12 additions, 4 functions"`` (SPEC §4 counting rule).
+    """``"24 multiplications, 12 additions, 4 functions"`` (docs, Theory: counting operations).
 
     >>> from symoro.robot import Robot
     >>> from symoro.geometry.transforms import fast_dgm

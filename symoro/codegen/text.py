@@ -7,7 +7,7 @@ The listing has three parts:
    (guide tables 1.1–1.6 columns j, a(j), σ, μ, γ, b, α, d, θ, r) and, for dynamic models,
    the inertial, external-wrench and joint tables;
 2. the equations in evaluation order, one ``name = expression`` per line;
-3. a footer with the operation count by the rule of SPEC §4.
+3. a footer with the operation count by the rule of the docs' Theory page (counting operations).
 
 Nothing in it depends on the date or the machine, so listings can be compared as text.
 

@@ -100,7 +100,7 @@ class Model:
         return len(self.equations)
 
     def ops(self) -> OpCount:
-        """The operation count of all equations (SPEC §4 rule)."""
+        """The operation count of all equations (docs, Theory: counting operations)."""
         return count_equations(rhs for _, rhs in self.equations)
 
     # -- transformations ----------------------------------------------------------------

@@ -1,4 +1,6 @@
-"""Operation counting, by the one rule every comparison in this project uses (SPEC §4).
+"""Operation counting, by the one rule every comparison in this project uses.
+
+The rule is stated on the Theory page of the documentation (counting operations).
 
 - an n-term sum costs n−1 additions (a subtraction is an addition);
 - an n-factor product costs n−1 multiplications, factors ±1 being free;

@@ -83,7 +83,8 @@ def reduce_pythagorean(expr: sympy.Expr,
 
     A targeted rule (never a global ``simplify``): for each pair the powers of S, then those
     of C, are lowered by :func:`lower_degree`, and a rewriting is kept only when it lowers
-    the operation count (SPEC §4).  The IGM and the Jacobian determinant use it.
+    the operation count (docs, Theory: counting operations).  The IGM and the Jacobian
+    determinant use it.
 
     >>> C1, S1, a = sympy.symbols("C1 S1 a")
     >>> reduce_pythagorean(a*C1**2 + a*S1**2, [(C1, S1)])

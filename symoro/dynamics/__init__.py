@@ -1,4 +1,4 @@
-"""Dynamic models (guide chapters 3–4; seed §IV).
+"""Dynamic models (guide chapters 3–4; paper §IV).
 
 - :func:`idm` — inverse dynamic model, customised Newton–Euler [dyn/idm];
 - :func:`inertia_matrix` — A(q) by composite links [inm]; :func:`ccg` — H(q, q̇) [ccg];
@@ -6,10 +6,10 @@
 - :func:`lagrange` — A, the Christoffel form of C and Q from the energies [lag];
 - closed loops, projected on the active joints: :func:`closed_loop_idm`,
   :func:`closed_loop_inertia_matrix`, :func:`closed_loop_ccg`, :func:`closed_loop_ddm`;
-- flexible joints (seed §IV-C): :func:`flexible_idm`, :func:`flexible_ddm`;
-- floating base (seed §IV-D): :func:`floating_idm`, :func:`floating_ddm`,
+- flexible joints (paper §IV-C): :func:`flexible_idm`, :func:`flexible_ddm`;
+- floating base (paper §IV-D): :func:`floating_idm`, :func:`floating_ddm`,
   :func:`base_wrench`, :func:`floating_inertia_matrix`, :func:`floating_ccg`;
-- wheeled mobile robots (seed §IV-E): :func:`wheels`, :func:`wheel_constraints`,
+- wheeled mobile robots (paper §IV-E): :func:`wheels`, :func:`wheel_constraints`,
   :func:`mobile_jacobian`, :func:`posture_kinematics`, :func:`mobile_idm`,
   :func:`mobile_ddm`, :func:`mobile_inertia_matrix`, :func:`mobile_ccg`.
 

@@ -1,4 +1,4 @@
-"""Robots with flexible joints: the inverse and direct dynamic models (seed §IV-C).
+"""Robots with flexible joints: the inverse and direct dynamic models (paper §IV-C).
 
 A joint with ``ηj = 1`` is elastic, of stiffness ``kj``: its torque is the elastic one
 (seed eq. 13, guide §3.3.2.5 and Example 1.5)::
@@ -142,7 +142,7 @@ def flexible_idm(robot: Robot, *, reference: bool = False, world: bool = True) -
 
 
 def flexible_ddm(robot: Robot, *, reference: bool = False, world: bool = True) -> Model:
-    """q̈ of every joint from q, q̇ and the torques of the rigid joints (seed §IV-C).
+    """q̈ of every joint from q, q̇ and the torques of the rigid joints (paper §IV-C).
 
     The direct dynamic model (guide Appendix 4.4) with the elastic torques ``−kj (qj −
     qrj)`` of the flexible joints; the rigid joints' torques are the inputs ``GAMj``.

@@ -1,4 +1,4 @@
-"""Robots on a floating base: inverse and direct dynamic models, base wrench (seed §IV-D).
+"""Robots on a floating base: inverse and direct dynamic models, base wrench (paper §IV-D).
 
 Link 0 (the base: a satellite, the trunk of a walking robot…) moves freely: its velocity
 ``0V0 = (V0, W0)`` (of O0 and ω0, in frame 0) is part of the state and its acceleration is
@@ -90,7 +90,7 @@ def _check(robot: Robot, what: str) -> None:
 
 
 def floating_idm(robot: Robot, *, world: bool = True) -> Model:
-    """Base acceleration and joint torques from q, q̇, q̈ and the base twist (seed §IV-D).
+    """Base acceleration and joint torques from q, q̇, q̈ and the base twist (paper §IV-D).
 
     Parameters
     ----------
@@ -126,7 +126,7 @@ def floating_idm(robot: Robot, *, world: bool = True) -> Model:
 
 
 def floating_ddm(robot: Robot, *, world: bool = True) -> Model:
-    """Base and joint accelerations from q, q̇, Γ and the base twist (seed §IV-D).
+    """Base and joint accelerations from q, q̇, Γ and the base twist (paper §IV-D).
 
     The recursive direct dynamic model (guide Appendix 4.4) continued to link 0, a joint of
     six unknown accelerations whose wrench is zero: ``I*0 0V̇0 = β*0`` solved by a

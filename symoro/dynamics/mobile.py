@@ -1,4 +1,4 @@
-"""Wheeled mobile robots: wheel constraints, posture kinematics, projected dynamics (seed §IV-E).
+"""Wheeled mobile robots: wheel constraints, posture kinematics, projected dynamics (paper §IV-E).
 
 A tree of links on a mobile base, link 0, moving in the horizontal plane ``x0 y0``: its
 velocity ``ν = (VX, VY, WZ)`` (of O0 along x0, y0 and ω0 about z0, the robot's ``V0``,

@@ -350,7 +350,7 @@ def _torque_model(robot: Robot, name: str, prefix: str, title: str, **options) -
 def idm(robot: Robot, *, tree: bool = False, base: bool = False) -> Model:
     """The inverse dynamic model Γ = f(q, q̇, q̈) by customised Newton–Euler [dyn].
 
-    Guide §3.4–3.5.1 and §4.2; seed §IV-B eqs. (5)–(11).  Inertial parameters about the link
+    Guide §3.4–3.5.1 and §4.2; paper §IV-B eqs. (5)–(11).  Inertial parameters about the link
     frame origins (``XX..ZZ``, ``MX..MZ``, ``M``), rotor inertia ``IA q̈``, friction
     ``FS sign(q̇) + FV q̇``, the wrench ``FX..CZ`` exerted by each link on the environment,
     gravity ``G`` and the base motion ``W0``, ``WP0``, ``VP0``.

@@ -1,7 +1,7 @@
 """Read and write robot descriptions in the ``.par`` format of SYMORO+ and OpenSYMORO.
 
 A ``.par`` file is a list of ``key = value`` assignments with Mathematica-style comments
-``(* … *)`` (guide §5.4.1; SPEC §3).  A value is one expression or a ``{a, b, c}`` list that may
+``(* … *)`` (guide §5.4.1; paper §III).  A value is one expression or a ``{a, b, c}`` list that may
 span lines.  The header comment ``(* Robotname = 'RX90' *)`` names the robot.
 
 Lists have one value per frame (NF: ``ant sigma b d r gamma alpha mu theta``), per link
@@ -675,7 +675,7 @@ def _format_list(values: Sequence[object]) -> str:
 
 
 def dumps_par(robot: Robot) -> str:
-    """The ``.par`` text of a robot, in the OpenSYMORO layout (SPEC §3).
+    """The ``.par`` text of a robot, in the OpenSYMORO layout (paper §III).
 
     Reading the text back gives an equal robot: ``loads_par(dumps_par(r)) == r``.
 

@@ -1,5 +1,5 @@
 """The Jupyter layer: the parameter-table editor, the model menu, the 3-D viewer and plots
-(SPEC §6).
+(see the documentation's Tutorials).
 
 - :mod:`.editor` (``RobotEditor``), :mod:`.menu` (``ModelMenu``);
 - :mod:`.viewer` (``RobotViewer``, the widget), built on :mod:`.scene` (the meshcat scene, its

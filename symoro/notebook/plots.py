@@ -1,4 +1,6 @@
-"""matplotlib plots where people would rather look than read equations (SPEC §6).
+"""matplotlib plots where people would rather look than read equations.
+
+The documentation's Tutorials show them.
 
 * :func:`plot_joints` — joint positions, velocities and accelerations along a trajectory,
   e.g. the motion :func:`~symoro.numeric.simulation.simulate` integrates from the direct

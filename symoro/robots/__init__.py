@@ -1,8 +1,8 @@
 """The sample robots shipped with symoro, as ``.par`` files with a numeric parameter set each.
 
-=============  =================================================================  ==========
+=============  =================================================================  ===========
 name           robot                                                              source
-=============  =================================================================  ==========
+=============  =================================================================  ===========
 ``rx90``       Stäubli RX-90, 6R with a spherical wrist (the default)             table 1.2
 ``stanford``   Stanford manipulator, RRP arm and spherical wrist                  table 1.1
 ``sr400``      SR400: 8 links, 9 joints, one parallelogram loop, 10 frames        table 1.3
@@ -10,10 +10,10 @@ name           robot                                                            
 ``planar2r``   planar 2R arm in a vertical plane (gravity along y0)               —
 ``highspeed``  two-axis high-speed machine with lumped flexibility (η = 1)        table 1.5
 ``mobile``     planar wheeled mobile robot: body = mobile link 0, four wheels     table 1.6
-``satellite``  floating base: a satellite carrying a 2R arm                       seed §IV-D
-``biped``      floating base: a trunk and two legs of three joints (a tree)        seed §IV-D
-``mobilearm``  differential-drive mobile base with a castor, carrying a 2R arm      seed §IV-E
-=============  =================================================================  ==========
+``satellite``  floating base: a satellite carrying a 2R arm                       paper §IV-D
+``biped``      floating base: a trunk and two legs of three joints (a tree)        paper §IV-D
+``mobilearm``  differential-drive mobile base with a castor, carrying a 2R arm      paper §IV-E
+=============  =================================================================  ===========
 
 Tables are those of the SYMORO+ user's guide, §1.7; each file's comments say how it follows
 its table (and where it corrects it).  Every parameter is symbolic (``D3``, ``XX1``, ``K2``…);
