@@ -14,6 +14,7 @@ LaTeX, Python, C or Matlab and evaluates numerically.
 # codegen, runtime, numeric and models provide services to the layers below them (the Model's
 # printers and compilers, the IGM's solutions, the registry's dynamic models: symoro.services);
 # notebook is light: its widgets load on first use
+import importlib.metadata
 from typing import Any
 
 from symoro import codegen, dynamics, models, notebook, numeric, robots, runtime  # noqa: F401
@@ -78,7 +79,11 @@ __all__ = [
     "filtered_model", "identify", "IdentificationWarning", "excitation",
 ]
 
-__version__ = "0.1.0"
+# The version is written once, in pyproject.toml; the installed metadata carries it.
+try:
+    __version__ = importlib.metadata.version("symoro")
+except importlib.metadata.PackageNotFoundError:  # a source tree on sys.path, not installed
+    __version__ = "0+unknown"
 
 
 def __getattr__(name: str) -> Any:

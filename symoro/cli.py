@@ -8,7 +8,8 @@
 
 ROBOT is a ``.par`` file, a ``.urdf`` file or the name of a sample robot (``symoro list``
 names them).  The model is pruned of equations no output needs (unless ``--no-prune``),
-printed to FILE or to the standard output, and its operation count (SPEC §4) goes to the
+printed to FILE or to the standard output, and its operation count (docs, Theory: counting
+operations) goes to the
 standard error.  ``symoro base ROBOT`` prints the base inertial parameters and their
 regrouping relations; with ``-o FILE.par`` it writes the robot of base parameters instead.
 Errors a user can make (a bad file, an unknown model or robot, a bad frame) end with one line
@@ -20,7 +21,7 @@ extension), the languages its :data:`LANGUAGES`.
 Examples
 --------
 >>> sorted(MODELS)[:3]
-['acc', 'base', 'bwr']
+['acc', 'base', 'ccg']
 >>> MODELS["fgm"].function
 'fast_dgm'
 """
@@ -323,7 +324,14 @@ def _one_line(error: BaseException) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command; returns the exit status (0 done, 2 a user error)."""
+    """Run the command; returns the exit status (0 done, 2 a user error).
+
+    Examples
+    --------
+    >>> from symoro.cli import main
+    >>> main(["fgm", "planar2r", "-o", "/dev/null"])
+    0
+    """
     parser = _parser()
     try:
         args = parser.parse_args(argv)

@@ -29,13 +29,33 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 
 def warn(old: str, new: str, *, stacklevel: int = 3) -> None:
-    """Warn that ``old`` is deprecated in favour of ``new``."""
+    """Warn that ``old`` is deprecated in favour of ``new``.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     warn("old_name", "new_name")
+    >>> str(caught[0].message)
+    'old_name is deprecated: use new_name; it goes in the next release'
+    """
     warnings.warn(f"{old} is deprecated: use {new}; it goes in the next release",
                   DeprecationWarning, stacklevel=stacklevel)
 
 
 def deprecated(function: F, old: str, new: str) -> F:
-    """``function`` under its old name ``old``: it warns, then calls ``function``."""
+    """``function`` under its old name ``old``: it warns, then calls ``function``.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> old = deprecated(abs, "symoro.old_abs", "abs")
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     old(-2), caught[0].category.__name__
+    (2, 'DeprecationWarning')
+    """
 
     @functools.wraps(function)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
@@ -54,6 +74,15 @@ def module_getattr(module: str, moved: Mapping[str, tuple[Callable[[], Any], str
     ``moved[name] = (get, new)``: ``get()`` gives the object (imported when asked for), ``new``
     says what to use instead; None for a function of :func:`deprecated`, which warns when it
     is called (once, not also when it is looked up).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> getter = module_getattr("mymodule", {"OLD": (lambda: 42, "mymodule.NEW")})
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     getter("OLD"), str(caught[0].message)
+    (42, 'mymodule.OLD is deprecated: use mymodule.NEW; it goes in the next release')
     """
 
     def __getattr__(name: str) -> Any:
@@ -70,7 +99,17 @@ def module_getattr(module: str, moved: Mapping[str, tuple[Callable[[], Any], str
 
 def moved(module: str, names: Mapping[ModuleType, Iterable[str]]) -> Callable[[str], Any]:
     """The ``__getattr__`` of a module whose names moved: ``names[new_module]`` lists those
-    now in ``new_module``; each warns, naming its new place, when it is looked up."""
+    now in ``new_module``; each warns, naming its new place, when it is looked up.
+
+    Examples
+    --------
+    >>> import math, warnings
+    >>> getter = moved("mymodule", {math: ["pi"]})
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     round(getter("pi"), 2), str(caught[0].message)
+    (3.14, 'mymodule.pi is deprecated: use math.pi; it goes in the next release')
+    """
     return module_getattr(module, {
         name: (functools.partial(getattr, new, name), f"{new.__name__}.{name}")
         for new, listed in names.items() for name in listed})
@@ -82,6 +121,8 @@ def keyword_only(*names: str) -> Callable[[F], F]:
     For a function whose options became keyword-only (``dim(robot, False)`` is now
     ``dim(robot, base=False)``): the decorated function declares them after ``*``.
 
+    Examples
+    --------
     >>> @keyword_only("base")
     ... def model(robot, *, base=True):
     ...     return robot, base

@@ -28,11 +28,29 @@ _SERVICES: dict[str, Callable[..., Any]] = {}
 
 
 class ServiceError(LookupError):
-    """A service looked up that no imported layer provides, or provided twice."""
+    """A service looked up that no imported layer provides, or provided twice.
+
+    Examples
+    --------
+    >>> try:
+    ...     lookup("no such service")
+    ... except ServiceError as error:
+    ...     print(error)
+    no layer provides 'no such service': import symoro first
+    """
 
 
 def provide(name: str) -> Callable[[F], F]:
-    """Decorator: the function provides the service ``name`` (once, for the process)."""
+    """Decorator: the function provides the service ``name`` (once, for the process).
+
+    Examples
+    --------
+    >>> @provide("example.double")
+    ... def double(x):
+    ...     return 2 * x
+    >>> lookup("example.double")(21)
+    42
+    """
 
     def register(function: F) -> F:
         known = _SERVICES.get(name)
@@ -46,7 +64,14 @@ def provide(name: str) -> Callable[[F], F]:
 
 
 def lookup(name: str) -> Callable[..., Any]:
-    """The function that provides ``name``; :class:`ServiceError` if no layer does."""
+    """The function that provides ``name``; :class:`ServiceError` if no layer does.
+
+    Examples
+    --------
+    >>> import symoro
+    >>> lookup("print.latex").__module__
+    'symoro.codegen.latex'
+    """
     try:
         return _SERVICES[name]
     except KeyError:
@@ -54,5 +79,12 @@ def lookup(name: str) -> Callable[..., Any]:
 
 
 def provided() -> tuple[str, ...]:
-    """The names of the services provided so far, sorted."""
+    """The names of the services provided so far, sorted.
+
+    Examples
+    --------
+    >>> import symoro
+    >>> "compile.numpy" in provided()
+    True
+    """
     return tuple(sorted(_SERVICES))

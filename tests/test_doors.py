@@ -7,6 +7,7 @@ it replaced still works for one release: it warns once and builds the door's equ
 
 import warnings
 
+import numpy as np
 import pytest
 
 import symoro as sm
@@ -185,3 +186,19 @@ def test_a_moved_name_still_works_and_warns_once(module, name):
     value, message = _once(lambda: getattr(imported, name))
     assert value is not None and f"{module}.{name} is deprecated: use " in message
     assert name not in getattr(imported, "__all__", ())
+
+
+def test_a_missing_number_is_one_exception_everywhere():
+    """The loops' solve, the numeric IGM and the base parameters' values all raise
+    symoro.runtime.MissingValueError (a KeyError) naming what is missing."""
+    from symoro.numeric import igm_solver
+    from symoro.runtime import MissingValueError
+
+    sr400 = robot("loops")
+    with pytest.raises(MissingValueError, match="solve_loops needs value"):
+        sm.solve_loops(sr400, {})
+    rx90 = sm.robots.load("rx90")
+    with pytest.raises(MissingValueError, match="igm: missing value"):
+        igm_solver(sm.igm(rx90, "numeric"))(np.eye(4))
+    with pytest.raises(MissingValueError, match="no numeric value"):
+        sm.base_parameters(robot("serial")).values({})

@@ -1,4 +1,4 @@
-"""Wheeled mobile robots: wheel constraints, posture kinematics, projected dynamics (seed §IV-E).
+"""Wheeled mobile robots: wheel constraints, posture kinematics, projected dynamics (paper §IV-E).
 
 A tree of links on a mobile base, link 0, moving in the horizontal plane ``x0 y0``: its
 velocity ``ν = (VX, VY, WZ)`` (of O0 along x0, y0 and ω0 about z0, the robot's ``V0``,
@@ -134,6 +134,12 @@ def wheels(robot: Robot, joints: Sequence[int] | None = None,
     >>> import symoro as sm
     >>> [w.radius for w in wheels(sm.robots.load("mobile"))]
     [RW, RW, RW]
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> len(sm.wheels(sm.robots.load("mobile")))
+    3
     """
     h = ground_height(robot)
     found = []
@@ -610,6 +616,12 @@ def mobile_idm(robot: Robot) -> Model:
     -------
     Model
         Outputs ``GAMa`` for the actuated joints; ``result`` their column.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.mobile_idm(sm.robots.load("mobile")).outputs[:2]
+    (GAM2, GAM3)
     """
     names = [indexed_name("GAM", a, wide=robot.wide) for a in robot.active_joints]
     es, kin = _system(robot, names)

@@ -38,9 +38,9 @@ Examples
 --------
 >>> import symoro as sm
 >>> [s.name for s in idm(sm.robots.load("sr400")).outputs]      # loops: the active joints
-['GAM1', 'GAM2', 'GAM3', 'GAM4', 'GAM5', 'GAM6', 'GAM7']
+['GAM1', 'GAM2', 'GAM4', 'GAM5', 'GAM6', 'GAM7']
 >>> len(idm(sm.robots.load("sr400"), tree=True).outputs)         # its equivalent tree
-9
+8
 """
 
 from __future__ import annotations

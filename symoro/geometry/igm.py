@@ -100,7 +100,17 @@ class IGMError(ValueError):
 
 
 def pose_values(T: Any) -> dict[str, float]:
-    """The pose inputs ``sx … Pz`` of a numeric 4 × 4 matrix (or a 3 × 4 one)."""
+    """The pose inputs ``sx … Pz`` of a numeric 4 × 4 matrix (or a 3 × 4 one).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> pose = np.eye(4)
+    >>> pose[0, 3] = 0.5
+    >>> values = pose_values(pose)
+    >>> values["sx"], values["Px"], values["az"]
+    (1.0, 0.5, 1.0)
+    """
     T = np.asarray(T, dtype=float)
     if T.shape[0] < 3 or T.shape[1] != 4:
         raise ValueError(f"expected a 4 x 4 pose matrix, got shape {T.shape}")

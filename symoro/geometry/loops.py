@@ -31,13 +31,20 @@ from symoro.geometry.transforms import compose, transform_outputs
 from symoro.robot import Robot
 from symoro.runtime.result import ResultFunction
 from symoro.runtime.solve import levenberg_marquardt
+from symoro.runtime.values import MissingValueError
 
 __all__ = ["loop_constraints", "loop_solution", "solve_loops", "LoopError",
            "LoopResidual", "unknown_names", "planar_loop"]
 
 
 class LoopError(ValueError):
-    """The loops could not be closed (no solution found, or none in closed form)."""
+    """The loops could not be closed (no solution found, or none in closed form).
+
+    Examples
+    --------
+    >>> issubclass(LoopError, ValueError)  # a bad input, caught as one
+    True
+    """
 
 
 def _check_loops(robot: Robot) -> None:
@@ -171,7 +178,8 @@ def solve_loops(robot: Robot, active_values: Mapping[str, float],
               if s.name not in names and s.name in active_values}
     missing = [s.name for s in model.inputs if s.name not in names and s.name not in values]
     if missing:
-        raise KeyError(f"{robot.name}: solve_loops needs value(s) for {', '.join(missing)}")
+        raise MissingValueError(f"{robot.name}: solve_loops needs value(s) for "
+                                f"{', '.join(missing)}")
     equations = LoopResidual(robot, values, variables=names, model=model)
     x, norm, outcome = levenberg_marquardt(
         lambda x: equations(dict(zip(names, (float(v) for v in x), strict=True))),

@@ -63,6 +63,7 @@ from symoro.identification.regressor import RegressorModel, regressor_values
 from symoro.identification.signals import fir_lowpass
 from symoro.robot import indexed_name
 from symoro.runtime.result import ResultFunction
+from symoro.runtime.values import MissingValueError
 
 __all__ = ["identify", "Identification", "IdentificationWarning", "identification_torques"]
 
@@ -155,7 +156,7 @@ def _torques(model: RegressorModel, torques: Any, count: int) -> Array:
         names = [robot.joint(j).GAM.name for j in model.rows]
         missing = [n for n in names if n not in given]
         if missing:
-            raise KeyError(f"identify: no torques for {', '.join(missing)}")
+            raise MissingValueError(f"identify: no torques for {', '.join(missing)}")
         out = np.stack([given[n] for n in names], axis=1)
     else:
         out = np.asarray(torques, dtype=float)
@@ -492,7 +493,7 @@ def _observations(model: RegressorModel, f: ResultFunction, given: dict[str, Arr
 
 def _time(samples: Mapping[str, Array]) -> Array:
     if "t" not in samples:
-        raise KeyError("identify: this model needs the times of the samples, samples['t']")
+        raise MissingValueError("identify: this model needs the times of the samples, samples['t']")
     return samples["t"]
 
 

@@ -15,13 +15,12 @@ Examples
 --------
 >>> import numpy as np
 >>> import symoro as sm
->>> robot = sm.robots.load("planar2r")
->>> values = sm.robots.values("planar2r")
->>> model = sm.igm(robot, use="P")
->>> pose = sm.fast_dgm(robot).numeric({**values, "th1": 0.3, "th2": 0.5})
->>> q = model.solutions(pose, values)
->>> bool(np.any(np.all(np.abs(q - [0.3, 0.5]) < 1e-9, axis=1)))
-True
+>>> robot = sm.robots.load("rx90").subs(sm.robots.values("rx90"))
+>>> q = np.array([0.3, -0.5, 0.8, 0.4, -0.6, 1.2])
+>>> T = sm.fast_dgm(robot).numeric({f"th{k + 1}": q[k] for k in range(6)})
+>>> solutions = sm.igm(robot).solutions(T)            # Pieper's method: eight branches
+>>> solutions.shape, bool(np.min(np.abs(solutions - q).max(axis=1)) < 1e-9)
+((8, 6), True)
 """
 
 from __future__ import annotations
@@ -37,6 +36,7 @@ from symoro.geometry.transforms import fast_dgm
 from symoro.kinematics.jacobian import jacobian
 from symoro.robot import Robot
 from symoro.runtime.result import ResultFunction
+from symoro.runtime.values import MissingValueError
 
 __all__ = ["igm_solver"]
 
@@ -67,12 +67,13 @@ def igm_solver(model: IGMModel, values: Mapping[str, float] | None = None, *,
     Examples
     --------
     >>> import symoro as sm
-    >>> robot = sm.robots.load("planar2r")
-    >>> values = sm.robots.values("planar2r")
-    >>> solve = igm_solver(sm.igm(robot, "numeric", use="P"), values, start=[0.2, 0.4])
-    >>> pose = sm.fast_dgm(robot).numeric({**values, "th1": 0.3, "th2": 0.5})
-    >>> solve(pose).round(9).tolist()
-    [[0.3, 0.5]]
+    >>> import numpy as np
+    >>> robot = sm.robots.load("rx90").subs(sm.robots.values("rx90"))
+    >>> q = np.array([0.3, -0.5, 0.8, 0.4, -0.6, 1.2])
+    >>> T = sm.fast_dgm(robot).numeric({f"th{k + 1}": q[k] for k in range(6)})
+    >>> solve = igm_solver(sm.igm(robot, "numeric"), start=q + 0.05)
+    >>> bool(np.abs(solve(T) - q).max() < 1e-9)
+    True
     """
     values = dict(values or {})
     dgm = _DGM(model.robot, model.frame, model.joints, values)
@@ -84,7 +85,7 @@ def igm_solver(model: IGMModel, values: Mapping[str, float] | None = None, *,
         missing = [s.name for s in model.inputs
                    if s.name not in values and s.name not in _POSE_SET]
         if missing:
-            raise KeyError(f"igm: missing value(s) for {', '.join(missing)}")
+            raise MissingValueError(f"igm: missing value(s) for {', '.join(missing)}")
         table = ResultFunction(model, values, variables=_POSE_SET)  # (…, m, n)
 
     def solve(T: Any) -> Any:
@@ -123,7 +124,7 @@ class _DGM:
         missing = [s.name for s in self.model.inputs
                    if s.name not in values and s.name not in self.names]
         if missing:
-            raise KeyError(f"igm: missing value(s) for {', '.join(missing)}")
+            raise MissingValueError(f"igm: missing value(s) for {', '.join(missing)}")
         self.function = ResultFunction(self.model, values, variables=self.names)
 
     def __call__(self, Q: np.ndarray) -> np.ndarray:

@@ -27,6 +27,7 @@ from sympy.printing.latex import LatexPrinter
 from symoro.codegen.latex import symbol_names
 from symoro.parameters.standard import Parameter
 from symoro.robot import Robot
+from symoro.runtime.values import MissingValueError
 
 __all__ = ["BaseParameters", "Step", "base_text", "base_latex", "base_html"]
 
@@ -102,7 +103,7 @@ class BaseParameters:
             free = p.value.free_symbols
             missing = sorted(s.name for s in free if s.name not in given)
             if missing:
-                raise KeyError(f"{p.name}: no numeric value for {', '.join(missing)}")
+                raise MissingValueError(f"{p.name}: no numeric value for {', '.join(missing)}")
             out[p.name] = float(p.value.xreplace({s: sympy.Float(given[s.name])
                                                   for s in free}))
         return out

@@ -31,6 +31,7 @@ from typing import Iterable, Mapping, Sequence
 import sympy
 
 from symoro.robot import DRIVE_FIELDS, INERTIAL_FIELDS, WRENCH_FIELDS, Robot, indexed_name
+from symoro.runtime.values import MissingValueError
 
 __all__ = ["INERTIAL", "JOINT_PARAMETERS", "Parameter", "standard_parameters",
            "parameter_robot", "without_wrench", "check_identifiable_robot"]
@@ -57,6 +58,12 @@ class Parameter:
     value : sympy.Expr
         Its value in terms of the robot's table: the table's entry, or for a base
         parameter the regrouping relation.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> standard_parameters(sm.robots.load("planar2r"))[0]
+    Parameter(link=1, field='XX', symbol=XX1, value=XX1)
     """
 
     link: int
@@ -93,6 +100,12 @@ def standard_parameters(robot: Robot, *, friction: bool = True,
     (``rotor``/``friction`` False leave them out).  A link on a fixed frame (σ = 2) has no
     joint, hence no ``IA``, ``FS``, ``FV``.  Columns are named by the default names
     (``XX1``, ``MX3``…) whatever the table holds.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> [p.symbol for p in standard_parameters(sm.robots.load("planar2r"))][:4]
+    [XX1, XY1, XZ1, YY1]
     """
     fields = INERTIAL + (("IA",) if rotor else ()) + (("FS", "FV") if friction else ())
     out = []
@@ -151,7 +164,7 @@ def numeric_values(parameters: Sequence[Parameter],
         if free:
             missing = sorted(s.name for s in free if s.name not in given)
             if missing:
-                raise KeyError(f"{p.name}: no numeric value for {', '.join(missing)}")
+                raise MissingValueError(f"{p.name}: no numeric value for {', '.join(missing)}")
             expr = expr.xreplace({s: sympy.Float(float(given[s.name])) for s in free})
         out.append(float(expr))
     return out

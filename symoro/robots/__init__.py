@@ -1,8 +1,8 @@
 """The sample robots shipped with symoro, as ``.par`` files with a numeric parameter set each.
 
-=============  =================================================================  ==========
+=============  =================================================================  ===========
 name           robot                                                              source
-=============  =================================================================  ==========
+=============  =================================================================  ===========
 ``rx90``       Stäubli RX-90, 6R with a spherical wrist (the default)             table 1.2
 ``stanford``   Stanford manipulator, RRP arm and spherical wrist                  table 1.1
 ``sr400``      SR400: 8 links, 9 joints, one parallelogram loop, 10 frames        table 1.3
@@ -10,10 +10,10 @@ name           robot                                                            
 ``planar2r``   planar 2R arm in a vertical plane (gravity along y0)               —
 ``highspeed``  two-axis high-speed machine with lumped flexibility (η = 1)        table 1.5
 ``mobile``     planar wheeled mobile robot: body = mobile link 0, four wheels     table 1.6
-``satellite``  floating base: a satellite carrying a 2R arm                       seed §IV-D
-``biped``      floating base: a trunk and two legs of three joints (a tree)        seed §IV-D
-``mobilearm``  differential-drive mobile base with a castor, carrying a 2R arm      seed §IV-E
-=============  =================================================================  ==========
+``satellite``  floating base: a satellite carrying a 2R arm                       paper §IV-D
+``biped``      floating base: a trunk and two legs of three joints (a tree)        paper §IV-D
+``mobilearm``  differential-drive mobile base with a castor, carrying a 2R arm      paper §IV-E
+=============  =================================================================  ===========
 
 Tables are those of the SYMORO+ user's guide, §1.7; each file's comments say how it follows
 its table (and where it corrects it).  Every parameter is symbolic (``D3``, ``XX1``, ``K2``…);
@@ -51,7 +51,14 @@ _NAMES = ("rx90", "stanford", "sr400", "akr3000", "planar2r", "highspeed", "mobi
 
 
 def names() -> list[str]:
-    """The names of the sample robots, default (``rx90``) first."""
+    """The names of the sample robots, default (``rx90``) first.
+
+    Examples
+    --------
+    >>> from symoro import robots
+    >>> robots.names()[:3]
+    ['rx90', 'stanford', 'sr400']
+    """
     return list(_NAMES)
 
 
@@ -68,6 +75,12 @@ def path(name: str = "rx90") -> Path:
 
     >>> path("rx90").name
     'rx90.par'
+
+    Examples
+    --------
+    >>> from symoro import robots
+    >>> robots.path("rx90").name
+    'rx90.par'
     """
     return Path(str(resources.files(__name__).joinpath(f"{_canonical(name)}.par")))
 
@@ -79,6 +92,12 @@ def load(name: str = "rx90") -> Robot:
     <Robot 'RX90': simple, NL=6, NJ=6, NF=6>
     >>> load("mobile").link(0).M
     M0
+
+    Examples
+    --------
+    >>> from symoro import robots
+    >>> robots.load("rx90").nj
+    6
     """
     return load_par(path(name))
 
@@ -92,6 +111,12 @@ def values(name: str = "rx90") -> dict[str, float]:
     >>> robot = load("planar2r").subs(values("planar2r"))
     >>> robot.frame(2).d, robot.G
     (0.500000000000000, (0, -9.81000000000000, 0))
+
+    Examples
+    --------
+    >>> from symoro import robots
+    >>> sorted(robots.values("planar2r"))[:3]
+    ['CX1', 'CX2', 'CY1']
     """
     text = resources.files(__name__).joinpath(f"{_canonical(name)}.json").read_text(
         encoding="utf-8")

@@ -49,6 +49,16 @@ def number(expr: object, values: Mapping[str, float], where: str) -> float:
 
     ``None`` counts as zero (an empty cell of a table).  Raises :class:`MissingValueError`
     naming ``where`` and every symbol without a value.
+
+    Examples
+    --------
+    >>> import sympy
+    >>> number(2 * sympy.Symbol("L"), {"L": 1.5}, "an example")
+    3.0
+    >>> number(sympy.Symbol("L"), {}, "d, frame 2")
+    Traceback (most recent call last):
+    ...
+    symoro.runtime.values.MissingValueError: d, frame 2: no numeric value for L ...
     """
     if expr is None:
         return 0.0
