@@ -121,7 +121,7 @@ def _tree_torques(es: EquationSystem, robot: Robot, prefix: str) -> dict[int, sy
 def project(es: EquationSystem, G: Mapping[Any, Sequence[sympy.Expr]],
             vector: Mapping[Any, sympy.Expr], active: Sequence[int], prefix: str,
             output: bool = True) -> list[sympy.Expr]:
-    """``Gᵀ v`` (guide eq. 4.40, seed eq. 43), one entry per active joint ``{prefix}a``.
+    """``Gᵀ v`` (guide eq. 4.40, paper eq. 43), one entry per active joint ``{prefix}a``.
 
     ``G`` maps each coordinate of the tree to its row of ``∂q̇/∂q̇a`` (columns: ``active``),
     ``vector`` maps the same coordinates to the generalised forces.

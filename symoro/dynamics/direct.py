@@ -155,7 +155,7 @@ def solve_rigid_body(es: EquationSystem, body: CompositeLink, f: sympy.Matrix,
                      n: sympy.Matrix, names: Sequence[str]) -> tuple[sympy.Matrix, sympy.Matrix]:
     """``(v̇, ω̇)`` with ``[[M I3, −M̂S], [M̂S, J]] (v̇, ω̇) = (f, n)``, in customised form.
 
-    The 6×6 solve of seed eq. (35) through the inertial parameters of the composite link
+    The 6×6 solve of paper eq. (35) through the inertial parameters of the composite link
     (never a numeric inverse): with ``g = MS / M`` the centre of mass and
     ``Jc = J + M ĝ ĝ`` the inertia about it (Huygens–Steiner)::
 
@@ -195,22 +195,22 @@ def _name_symmetric3(es: EquationSystem, J: sympy.Matrix, base: str) -> sympy.Ma
 class DirectDynamics:
     """The three recursions of the direct dynamic model, written into an equation system.
 
-    They are the three steps of the seed's algorithms too (eqs. 16–29 and 31–39), which differ
+    They are the three steps of the paper's algorithms too (eqs. 16–29 and 31–39), which differ
     only in what is known at each joint and at the base:
 
     - a joint whose torque is known (``torques``, default ``GAMj``) gets the articulated
       inertia ``Kj = I*j − hj hjᵀ / Hj`` and its acceleration in the last pass (A4-19,
-      A4-20; seed eqs. 19–21, 27–28);
+      A4-20; paper eqs. 19–21, 27–28);
     - a joint whose acceleration is known (``known``) keeps ``Kj = I*j`` and
-      ``αj = I*j ζj − β*j`` with ``ζj = γj + ξj q̈j`` (seed eqs. 22–23, 31, 34) and gets its
+      ``αj = I*j ζj − β*j`` with ``ζj = γj + ξj q̈j`` (paper eqs. 22–23, 31, 34) and gets its
       torque in the last pass, ``Γj = ξjᵀ (I*j V̇j − β*j) + FSj sign(q̇j) + FVj q̇j +
-      IAj q̈j`` (seed eqs. 26, 29, 37–38);
+      IAj q̈j`` (paper eqs. 26, 29, 37–38);
     - with ``floating``, link 0 is a "joint" whose six accelerations are unknown and whose
-      wrench is zero: ``I*0 0V̇0 = β*0`` (seed eq. 35) gives them, then the true base
-      acceleration is ``0V̇0 + (G, 0)`` (seed eq. 39).
+      wrench is zero: ``I*0 0V̇0 = β*0`` (paper eq. 35) gives them, then the true base
+      acceleration is ``0V̇0 + (G, 0)`` (paper eq. 39).
 
     When every joint of a subtree has a known acceleration, ``I*`` of its links is the
-    inertia of a composite link (seed eq. 33): it is carried as ``(J+, MS+, M+)`` by the
+    inertia of a composite link (paper eq. 33): it is carried as ``(J+, MS+, M+)`` by the
     composite-link transfer of guide eqs. 3.97–3.99 (:func:`symoro.dynamics.inertia.transfer`)
     rather than as a 6×6 congruence, and at the base the 6×6 system is solved through it
     (:func:`solve_rigid_body`); otherwise by a customised LDLᵀ.
@@ -364,7 +364,7 @@ class DirectDynamics:
                 continue
             frame, gamma = robot.frame(j), self.gamma[j]
             if frame.sigma == 2 or j in self.known:
-                # a known acceleration (none for a fixed frame): Kj = I*j (seed eqs. 22-23)
+                # a known acceleration (none for a fixed frame): Kj = I*j (paper eqs. 22-23)
                 self.K[j] = Istar
                 zeta = gamma
                 if frame.sigma != 2:
@@ -399,7 +399,7 @@ class DirectDynamics:
 
     # -- the base -----------------------------------------------------------------------
     def solve_base(self, names: Sequence[str]) -> sympy.Matrix:
-        """``0V̇0 = (I*0)⁻¹ β*0`` (seed eq. 35), gravity included: ``0V̇0 = 0V̇b − (G, 0)``."""
+        """``0V̇0 = (I*0)⁻¹ β*0`` (paper eq. 35), gravity included: ``0V̇0 = 0V̇b − (G, 0)``."""
         beta = self.betastar[0]
         if self.rigid(0):
             try:
@@ -496,7 +496,7 @@ def tree_ddm(robot: Robot) -> Model:
                     title=f"Direct dynamic model of {robot.name}").pruned()
 
 
-#: Names of the base acceleration ``0V̇b`` (seed eq. 39) and of ``WV̇b`` (eq. 40).
+#: Names of the base acceleration ``0V̇b`` (paper eq. 39) and of ``WV̇b`` (eq. 40).
 BASE_ACCELERATION = ("VPB1", "VPB2", "VPB3", "WPB1", "WPB2", "WPB3")
 WORLD_ACCELERATION = ("VPW1", "VPW2", "VPW3", "WPW1", "WPW2", "WPW3")
 
@@ -507,7 +507,7 @@ def three_step_model(robot: Robot, name: str, title: str, *,
                      floating: bool = False, world: bool = True) -> Model:
     """A model of :class:`DirectDynamics`: the unknown accelerations and torques.
 
-    Outputs, in this order: with ``floating`` the true base acceleration ``0V̇b`` of seed
+    Outputs, in this order: with ``floating`` the true base acceleration ``0V̇b`` of paper
     eq. (39), ``VPB1..3`` (of O0) and ``WPB1..3`` (ω̇0), in frame 0; then for each moving
     joint j in frame order ``QDPj`` if its torque is known, ``GAMj`` if its acceleration
     is (``known``); with ``floating`` and ``world``, ``WV̇b = diag(WR0, WR0) 0V̇b`` of eq.

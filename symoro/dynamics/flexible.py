@@ -1,19 +1,19 @@
 """Robots with flexible joints: the inverse and direct dynamic models (paper §IV-C).
 
 A joint with ``ηj = 1`` is elastic, of stiffness ``kj``: its torque is the elastic one
-(seed eq. 13, guide §3.3.2.5 and Example 1.5)::
+(paper eq. 13, guide §3.3.2.5 and Example 1.5)::
 
     Γfj = −kj (qj − qrj)
 
 with ``qrj`` the position of zero elastic force (zero by default: the lumped elasticity of
 guide Example 1.5, where qj is the deformation itself; ``reference=True`` makes it an input
 ``QRj``, e.g. the position of the motor driving the spring).  Splitting the joints into rigid
-(r) and flexible (f) ones, the dynamic model Γ = A q̈ + H (seed eq. 12) gives
+(r) and flexible (f) ones, the dynamic model Γ = A q̈ + H (paper eq. 12) gives
 
-- the **inverse** model (seed eqs. 14–15): ``q̈f`` and ``Γr`` from q, q̇ and ``q̈r``;
+- the **inverse** model (paper eqs. 14–15): ``q̈f`` and ``Γr`` from q, q̇ and ``q̈r``;
 - the **direct** model: ``q̈`` of every joint from q, q̇ and ``Γr``.
 
-Both are the three recursions of :class:`~symoro.dynamics.direct.DirectDynamics` (seed eqs.
+Both are the three recursions of :class:`~symoro.dynamics.direct.DirectDynamics` (paper eqs.
 16–29): a rigid joint is one whose acceleration is known (``Kj = I*j``, its torque computed
 in the last pass, eq. 29), a flexible one one whose torque is known (the articulated inertia,
 its acceleration computed in the last pass, eq. 27).  The friction ``FSj sign(q̇j) + FVj q̇j``
@@ -75,7 +75,7 @@ def rigid_robot(robot: Robot) -> Robot:
 
 
 def elastic_torques(robot: Robot, reference: bool = False) -> dict[int, sympy.Expr]:
-    """``Γfj = −kj (qj − qrj)`` by flexible joint (seed eq. 13); ``qrj`` is 0 or ``QRj``.
+    """``Γfj = −kj (qj − qrj)`` by flexible joint (paper eq. 13); ``qrj`` is 0 or ``QRj``.
 
     >>> import symoro as sm
     >>> elastic_torques(sm.robots.load("highspeed"))[2]
@@ -105,7 +105,7 @@ def _check(robot: Robot, what: str) -> None:
 
 
 def flexible_idm(robot: Robot, *, reference: bool = False, world: bool = True) -> Model:
-    """q̈ of the flexible joints and Γ of the rigid ones from q, q̇ and q̈r (seed eqs. 14–29).
+    """q̈ of the flexible joints and Γ of the rigid ones from q, q̇ and q̈r (paper eqs. 14–29).
 
     Parameters
     ----------

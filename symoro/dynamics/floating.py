@@ -2,14 +2,14 @@
 
 Link 0 (the base: a satellite, the trunk of a walking robot…) moves freely: its velocity
 ``0V0 = (V0, W0)`` (of O0 and ω0, in frame 0) is part of the state and its acceleration is
-unknown.  With the joint accelerations q̈ and the base acceleration, the model is (seed
+unknown.  With the joint accelerations q̈ and the base acceleration, the model is (paper
 eq. 30)::
 
     [ 0 ]   [ A11   A12 ] [ 0V̇0 ]   [ H1 ]
     [ Γ ] = [ A12ᵀ  A22 ] [  q̈   ] + [ H2 ]
 
 - :func:`floating_idm` — the base acceleration and Γ from q, q̇, q̈ and the base velocity
-  (seed eqs. 31–39): the known joint accelerations make every link's ``I*`` the inertia of
+  (paper eqs. 31–39): the known joint accelerations make every link's ``I*`` the inertia of
   its composite link (eq. 33), and the 6×6 system of eq. (35) is solved through the ten
   inertial parameters of composite link 0 (:func:`~symoro.dynamics.direct.solve_rigid_body`);
   the base acceleration comes out in frame 0 (eq. 39, gravity ``G`` given in frame 0) and in
@@ -162,8 +162,8 @@ def _moving(robot: Robot, what: str) -> None:
 def base_wrench(robot: Robot) -> Model:
     """The wrench on the base and the joint torques for a given motion of the base.
 
-    Newton–Euler (guide §4.2, seed eqs. 5–11) with the backward recursion continued to link
-    0 (seed eq. 10 for i = 0): for q, q̇, q̈ and the base motion ``W0``, ``WP0``, ``VP0``
+    Newton–Euler (guide §4.2, paper eqs. 5–11) with the backward recursion continued to link
+    0 (paper eq. 10 for i = 0): for q, q̇, q̈ and the base motion ``W0``, ``WP0``, ``VP0``
     (the acceleration of O0 in frame 0), the wrench ``0F0 = (FB, NB)`` the environment must
     exert on link 0 — zero for a free base moving as :func:`floating_idm` says.
 
@@ -195,7 +195,7 @@ def base_wrench(robot: Robot) -> Model:
 
 
 def floating_inertia_matrix(robot: Robot) -> Model:
-    """A of seed eq. (30): the base coordinates (:func:`base_coordinates`) first.
+    """A of paper eq. (30): the base coordinates (:func:`base_coordinates`) first.
 
     ``A11`` is the spatial inertia of composite link 0 (all links, about O0 in frame 0;
     outputs ``ABBcd``), ``A12`` the wrench on the base for a unit acceleration of each
@@ -217,7 +217,7 @@ def floating_inertia_matrix(robot: Robot) -> Model:
 
 
 def floating_ccg(robot: Robot) -> Model:
-    """H of seed eq. (30): the base wrench and torques at zero accelerations (gravity in).
+    """H of paper eq. (30): the base wrench and torques at zero accelerations (gravity in).
 
     So that ``A (0V̇b, q̈) + H = (0F0, Γ)`` with the true base acceleration ``0V̇b`` (of
     O0, in frame 0): outputs ``HBc`` for the base coordinates, then ``Hj``.

@@ -184,7 +184,7 @@ def composite_links(es: EquationSystem, robot: Robot, geometry: dict[int, FrameG
     """Eqs. (3.97)–(3.99) for every link of the tree, leaves first (names ``XXP2``, ``MP2``…).
 
     With ``root`` (a floating or mobile base), link 0 too: the whole robot as one body about
-    O0 in frame 0, the composite link 0 of seed eq. (30).
+    O0 in frame 0, the composite link 0 of paper eq. (30).
     """
     composite: dict[int, CompositeLink] = {}
     links = tree_links(robot)
@@ -202,7 +202,7 @@ def inertia_entries(es: EquationSystem, robot: Robot, prefix: str = "A", *,
 
     With ``output`` the entries are declared outputs, else plain intermediate variables.
     ``root`` lists coordinates of a moving base (indices in :data:`BASE_COORDINATES`): they
-    come first, with the blocks A11 (composite link 0) and A12 of seed eq. (30), named
+    come first, with the blocks A11 (composite link 0) and A12 of paper eq. (30), named
     ``{prefix}BBcd`` and ``{prefix}Bcj`` (c, d = 1..6 the base coordinates).
     """
     joints = robot.moving_joints

@@ -1,6 +1,6 @@
 """The Lagrange form of the dynamic model: A(q), C(q, q̇) and Q(q) [lag].
 
-Guide §3.3 (eqs. 3.3–3.8, 3.19) and Appendix 4.2; seed eq. (2)::
+Guide §3.3 (eqs. 3.3–3.8, 3.19) and Appendix 4.2; paper eq. (2)::
 
     Γ = A(q) q̈ + C(q, q̇) q̇ + Q(q)     (friction and external wrenches aside)
 

@@ -4,7 +4,7 @@ A tree of links on a mobile base, link 0, moving in the horizontal plane ``x0 y0
 velocity ``ν = (VX, VY, WZ)`` (of O0 along x0, y0 and ω0 about z0, the robot's ``V0``,
 ``W0``) joins the joint velocities.  The ground is the plane z = 0 of the world frame and
 ``Z`` places frame 0 above it (row 3 of Z is ``(0, 0, 1, h)``).  Wheels are recognised in the
-tree (:func:`wheels`), after Campion and Chung (seed ref. [12]):
+tree (:func:`wheels`), after Campion and Chung (paper ref. [12]):
 
 - a **fixed** wheel: a revolute joint φ on link 0 with a horizontal axis and no link on it;
 - a **steered** wheel: a revolute joint β on link 0 with a vertical axis carrying only a
@@ -17,7 +17,7 @@ ground at ``C = Oj − ρ z0``; the velocity of the material point of the wheel 
     u = vOj + ωj × (−ρ z0) = 0
 
 along the wheel axis zj (no sliding) and along ``t = zj × z0`` (rolling without slipping),
-two rows per wheel of ``W q̇ = 0`` (seed eq. 42; :func:`wheel_constraints`).  With ``q̇a``
+two rows per wheel of ``W q̇ = 0`` (paper eq. 42; :func:`wheel_constraints`).  With ``q̇a``
 the velocities of the actuated joints (μ = 1: motorised wheels, steering, the joints of an
 arm), the other velocities follow in three steps, customised, with the least-squares normal
 equations where rows repeat (two wheels on one axle):
@@ -484,7 +484,7 @@ def _system(robot: Robot, outputs: Sequence[str]) -> tuple[EquationSystem, Mobil
 
 
 def wheel_constraints(robot: Robot) -> Model:
-    """W of ``W q̇ = 0`` (seed eq. 42): rows (sliding, rolling) by wheel, columns ν and q̇.
+    """W of ``W q̇ = 0`` (paper eq. 42): rows (sliding, rolling) by wheel, columns ν and q̇.
 
     Returns
     -------
@@ -514,7 +514,7 @@ def wheel_constraints(robot: Robot) -> Model:
 
 
 def mobile_jacobian(robot: Robot) -> Model:
-    """``G = ∂q̇/∂q̇a`` of ``q̇ = G q̇a`` (seed eq. 42), and the dependent velocities and
+    """``G = ∂q̇/∂q̇a`` of ``q̇ = G q̇a`` (paper eq. 42), and the dependent velocities and
     accelerations.
 
     Returns
@@ -606,7 +606,7 @@ def _tree_forces(es: EquationSystem, robot: Robot, kin: MobileKinematics,
 
 
 def mobile_idm(robot: Robot) -> Model:
-    """The torques of the actuated joints, ``Γa = Gᵀ Γ`` (seed eq. 43).
+    """The torques of the actuated joints, ``Γa = Gᵀ Γ`` (paper eq. 43).
 
     Inputs: the joint positions, the actuated ``QPa``, ``QDPa``, the parameters (the wheel
     radii among them).  Γ is the model of the tree on its moving base (Newton–Euler with the
@@ -640,7 +640,7 @@ def _mobile_inertia(es: EquationSystem, robot: Robot, kin: MobileKinematics, pre
 
 
 def mobile_inertia_matrix(robot: Robot) -> Model:
-    """``Aa = Gᵀ A G`` over the actuated joints (A of the tree with its base, seed eq. 30).
+    """``Aa = Gᵀ A G`` over the actuated joints (A of the tree with its base, paper eq. 30).
 
     Examples
     --------

@@ -1,6 +1,6 @@
 """The inverse dynamic model by the customised Newton–Euler algorithm [dyn/idm].
 
-Guide §3.4.2 (eqs. 3.45–3.55) for serial robots and §4.2.1 (eqs. 4.1–4.10) for trees; the seed
+Guide §3.4.2 (eqs. 3.45–3.55) for serial robots and §4.2.1 (eqs. 4.1–4.10) for trees; the paper
 §IV-B, eqs. (5)–(11).  With ``i = a(j)``, the forward recursion, for j = 1..n, gives::
 
     jωi = jRi iωi                                   WIj     (4.1)
@@ -111,7 +111,7 @@ class NewtonEuler:
     root : bool
         For a floating or mobile base, link 0 too: its wrench and the wrench ``0f0``,
         ``0n0`` the environment must exert on it (:attr:`E`, :attr:`N` of link 0) for the
-        given motion of the base — the backward recursion continued to j = 0 (seed eq. 10).
+        given motion of the base — the backward recursion continued to j = 0 (paper eq. 10).
     start : LinkState, optional
         The motion of link 0 (default: ``W0``, ``WP0`` and ``VP0 − G``, guide eq. 3.39).
     qp : mapping, optional

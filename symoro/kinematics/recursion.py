@@ -2,7 +2,7 @@
 
 For j in a list of links (antecedents first), with i = a(j), ``jRi = (a(j)Rj)ᵀ`` applied as
 elementary rotations (:class:`~symoro.core.frames.FrameGeometry`) and ``iPj`` the origin of
-frame j in frame i (guide eqs. 2.28, 2.32, 4.1–4.4; seed eqs. (5)–(7))::
+frame j in frame i (guide eqs. 2.28, 2.32, 4.1–4.4; paper eqs. (5)–(7))::
 
     jωi = jRi iωi                                        WIj
     jωj = jωi + σ̄j q̇j zj                                 Wj
