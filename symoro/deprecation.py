@@ -23,7 +23,7 @@ import warnings
 from types import ModuleType
 from typing import Any, Callable, Iterable, Mapping, TypeVar
 
-__all__ = ["deprecated", "warn", "module_getattr", "moved", "keyword_only"]
+__all__ = ["deprecated", "warn", "changing", "module_getattr", "moved", "keyword_only"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -42,6 +42,23 @@ def warn(old: str, new: str, *, stacklevel: int = 3) -> None:
     """
     warnings.warn(f"{old} is deprecated: use {new}; it goes in the next release",
                   DeprecationWarning, stacklevel=stacklevel)
+
+
+def changing(what: str, now: str, then: str, keep: str, *, stacklevel: int = 3) -> None:
+    """Announce a change of behaviour in the next release (a :class:`FutureWarning`, shown
+    by default: the code keeps running but will give another result).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     changing("f(x)", "rounds down", "will round up", "pass mode=")
+    >>> caught[0].category.__name__, str(caught[0].message)
+    ('FutureWarning', 'f(x) rounds down; in the next release it will round up: pass mode=')
+    """
+    warnings.warn(f"{what} {now}; in the next release it {then}: {keep}", FutureWarning,
+                  stacklevel=stacklevel)
 
 
 def deprecated(function: F, old: str, new: str) -> F:

@@ -34,6 +34,7 @@ from typing import Any, Callable, Mapping
 
 from symoro import dynamics, geometry, identification, kinematics, services
 from symoro.dynamics.flexible import flexible_joints
+from symoro.dynamics.lagrange import refusal as lagrange_refusal
 from symoro.robot import Robot
 
 #: ``Model.name`` of the models that use the dynamic parameters: their listings show the
@@ -208,6 +209,10 @@ def _fixed_base(robot: Robot) -> bool:
     return not robot.has_moving_base
 
 
+def _lagrange(robot: Robot) -> bool:
+    return lagrange_refusal(robot) is None
+
+
 def _flexible(robot: Robot) -> bool:
     return bool(flexible_joints(robot))
 
@@ -329,7 +334,7 @@ _ALL: tuple[ModelSpec, ...] = (
               label="Direct dynamic model", options=(_TREE_LOOPS, _WORLD, _REFERENCE)),
     ModelSpec("lag", "lagrange", "Lagrange model: A, the Christoffel form of C, and Q",
               base=BASE_ROBOT, menu="Dynamic",
-              label="Lagrange model (A, C, Q)", applies=_fixed_base),
+              label="Lagrange model (A, C, Q)", applies=_lagrange),
     # Identification (guide §5.8)
     ModelSpec("base", "base_parameters", "base inertial parameters and their regrouping "
               "relations (-o FILE.par: the robot)", menu="Identification",

@@ -113,3 +113,15 @@ def test_menu_options_follow_the_robot():
     assert "tree" not in menu_of("mobile", "Direct dynamic model")[1]  # no other DDM there
 
 
+
+
+@pytest.mark.parametrize("name", ["planar2r", "sr400", "satellite", "mobile"])
+def test_the_menu_offers_lagrange_exactly_where_it_builds(name):
+    """The registry asks the builder (lagrange.refusal): offered iff it builds."""
+    robot = sm.robots.load(name)
+    try:
+        sm.lagrange(robot)
+        built = True
+    except ValueError:
+        built = False
+    assert models.model_spec("lag").applies(robot) is built

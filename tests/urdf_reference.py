@@ -221,7 +221,7 @@ def fast_world_dgm(robot: sm.Robot) -> sm.Model:
 def world_poses(robot: sm.Robot, values: dict[str, np.ndarray]) -> dict[int, np.ndarray]:
     """symoro's DGM ``-1Tj`` of every frame j (0: Z), batch × 4 × 4."""
     model = fast_world_dgm(robot)
-    stacked = model.numeric({s.name: values[s.name] for s in model.inputs})
+    stacked = model.numeric({s.name: values[s.name] for s in model.inputs}, axes="last")
     count = len(next(iter(values.values())))
     stacked = np.broadcast_to(stacked, stacked.shape[:2] + (count,))
     poses = {0: np.broadcast_to(np.array([float(v) for v in robot.Z]).reshape(4, 4),

@@ -31,6 +31,7 @@ import sympy
 
 from symoro import services
 from symoro.core.ops import OpCount, count_equations
+from symoro.deprecation import changing
 
 __all__ = ["Model", "ModelFunction", "natural_key"]
 
@@ -253,15 +254,21 @@ class Model:
         function.check(given)
         return function(**{name: given[name] for name in function.inputs})
 
-    def numeric(self, values: Mapping[str | sympy.Symbol, Any]) -> np.ndarray:
+    def numeric(self, values: Mapping[str | sympy.Symbol, Any], *,
+                axes: str | None = None) -> np.ndarray:
         """The result matrix for numeric inputs, shaped like ``result`` (plus broadcast axes).
 
-        The broadcast axes of array inputs come last: ``(rows, cols, ...)``
-        (:class:`symoro.runtime.result.ResultFunction` puts them first).  A model of a robot
+        ``axes`` says where the broadcast axes of array inputs go: ``"first"``,
+        ``(..., rows, cols)``, the convention of NumPy and of
+        :class:`symoro.runtime.result.ResultFunction`, or ``"last"``, ``(rows, cols, ...)``.
+        Without it they come last, as in the first release, with a :class:`FutureWarning`
+        when there are any: they come first in the next release.  A model of a robot
         with no moving joint (every frame fixed, ``sigma = 2``) is valid and empty: its
         ``result`` has no entry and this returns an empty array of the same shape, whatever
         the values.
         """
+        if axes not in (None, "first", "last"):
+            raise ValueError(f"axes={axes!r}: 'first' or 'last'")
         if 0 in self.result.shape:  # nothing to compute: no compiled function is needed
             return np.zeros(tuple(self.result.shape))
         function = self.__dict__.get("_result")  # kept like the compiled function
@@ -269,7 +276,13 @@ class Model:
             function = services.lookup("compile.result")(self)
             object.__setattr__(self, "_result", function)
         array = function(values)
-        return np.moveaxis(array, (-2, -1), (0, 1)) if array.ndim > 2 else array
+        if array.ndim == 2 or axes == "first":
+            return np.asarray(array)
+        if axes is None:
+            changing("Model.numeric of array inputs", "puts their axes last",
+                     "will put them first, as ResultFunction does",
+                     "pass axes='first' (or axes='last' to keep this shape)")
+        return np.moveaxis(array, (-2, -1), (0, 1))
 
     # -- printers -----------------------------------------------------------------------
     def to_text(self, **options: Any) -> str:

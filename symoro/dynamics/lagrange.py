@@ -45,7 +45,7 @@ from symoro.dynamics.inertia import composite_links, inertia_entries, transfer
 from symoro.dynamics.tree import tree_children, tree_links
 from symoro.robot import Robot, indexed_name
 
-__all__ = ["lagrange", "differentiate", "potential_energy", "MAX_JOINTS"]
+__all__ = ["lagrange", "refusal", "differentiate", "potential_energy", "MAX_JOINTS"]
 
 ZERO = sympy.Integer(0)
 #: The Christoffel symbols are n³ and their derivatives n passes over A: beyond this many
@@ -105,18 +105,33 @@ def potential_energy(es: EquationSystem, robot: Robot) -> sympy.Expr:
     return U
 
 
-def _check(robot: Robot, tree: bool) -> None:
+def refusal(robot: Robot, *, tree: bool = False) -> str | None:
+    """Why :func:`lagrange` does not model ``robot``, or None when it does: the one
+    statement of the robots it applies to (the model registry asks it too).
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> refusal(sm.robots.load("rx90")) is None
+    True
+    >>> refusal(sm.robots.load("sr400"))
+    'SR400: lagrange gives the coefficients of the equivalent tree ... tree=True, ...'
+    """
     if robot.has_moving_base:
-        raise ValueError(f"{robot.name}: lagrange is the model of a fixed base (for a "
-                         f"floating base: floating_inertia_matrix, floating_ccg)")
+        return (f"{robot.name}: lagrange is the model of a fixed base (for a floating base: "
+                f"inertia_matrix(robot, tree=True), ccg(robot, tree=True))")
     if robot.n_loops and not tree:
-        raise ValueError(f"{robot.name}: lagrange gives the coefficients of the equivalent "
-                         f"tree of a closed-loop robot (guide Appendix 4.2.4): ask for them "
-                         f"with tree=True, or use closed_loop_inertia_matrix, "
-                         f"closed_loop_ccg")
+        return (f"{robot.name}: lagrange gives the coefficients of the equivalent tree of a "
+                f"closed-loop robot (guide Appendix 4.2.4): ask for them with tree=True, or "
+                f"use inertia_matrix and ccg, projected on the active joints")
     if any(w != 0 for w in (*robot.W0, *robot.WP0)):
-        raise ValueError(f"{robot.name}: lagrange needs a base that does not rotate "
-                         f"(W0 = WP0 = 0)")
+        return f"{robot.name}: lagrange needs a base that does not rotate (W0 = WP0 = 0)"
+    n = len(robot.moving_joints)
+    if n > MAX_JOINTS:
+        return (f"{robot.name}: the Lagrange model of {n} joints would take minutes (its "
+                f"cost grows as n⁴; at most {MAX_JOINTS} joints): use inertia_matrix and "
+                f"ccg, or idm")
+    return None
 
 
 def lagrange(robot: Robot, *, tree: bool = False) -> Model:
@@ -144,13 +159,11 @@ def lagrange(robot: Robot, *, tree: bool = False) -> Model:
     >>> [(s.name, rhs) for s, rhs in model.equations if s.name in ("A11", "C11", "Q1")]
     [('A11', IA1 + ZZ1)]
     """
-    _check(robot, tree)
+    reason = refusal(robot, tree=tree)
+    if reason is not None:
+        raise ValueError(reason)
     joints = list(robot.moving_joints)
     n = len(joints)
-    if n > MAX_JOINTS:
-        raise ValueError(f"{robot.name}: the Lagrange model of {n} joints would take minutes "
-                         f"(its cost grows as n⁴; at most {MAX_JOINTS} joints): use "
-                         f"inertia_matrix and ccg, or idm")
     wide = robot.wide
     a_names = [indexed_name("A", i, j, wide=wide) for i in joints for j in joints]
     c_names = [indexed_name("C", i, j, wide=wide) for i in joints for j in joints]

@@ -60,6 +60,7 @@ import sympy
 from symoro.core.equations import EquationSystem, as_basic, new_system
 from symoro.core.frames import FrameGeometry, axis_rotation, cross
 from symoro.core.model import Model
+from symoro.core.reference import ReferencePoint
 from symoro.dynamics.closed_loop import project, projected_inertia
 from symoro.dynamics.floating import BASE_WRENCH, base_coordinates
 from symoro.dynamics.inertia import inertia_entries, solve_symmetric
@@ -457,7 +458,7 @@ class _Steps:
 def _reference(es: EquationSystem, expressions: Sequence[sympy.Expr]):
     """A numeric evaluator of expressions of ``es`` at a reproducible configuration: every
     free symbol in [0.3, 1.2] (in the order of the names), the equations of ``es`` in order."""
-    rng = np.random.default_rng(11)
+    point = ReferencePoint(11, 0.3, 1.2)
     defined = {symbol for symbol, _ in es.equations}
     free: set[sympy.Symbol] = set()
     for e in expressions:
@@ -465,8 +466,7 @@ def _reference(es: EquationSystem, expressions: Sequence[sympy.Expr]):
     for _, rhs in es.equations:
         free |= rhs.free_symbols
     values: dict[sympy.Basic, sympy.Basic] = {
-        symbol: sympy.Float(rng.uniform(0.3, 1.2))
-        for symbol in sorted(free - defined, key=lambda s: s.name)}
+        symbol: sympy.Float(value) for symbol, value in point.values(free - defined).items()}
     for symbol, rhs in es.equations:
         values[symbol] = sympy.Float(float(rhs.xreplace(values)))
 

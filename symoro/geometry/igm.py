@@ -82,6 +82,7 @@ from symoro.core.equations import EquationSystem, new_system
 from symoro.core.frames import elementary_matrix, frame_matrix, inverse_transform, product
 from symoro.core.model import Model
 from symoro.core.ops import count_ops
+from symoro.core.reference import ReferencePoint
 from symoro.core.trig import lower_degree, reduce_pythagorean
 from symoro.geometry.transforms import fast_dgm
 from symoro.robot import Robot
@@ -669,19 +670,18 @@ def _chain(robot: Robot, n: int) -> tuple[list[int], list[_Var]]:
 
 def _reference(robot: Robot, frames: list[int], variables: list[_Var], mats: list[sympy.Matrix],
                seed: int = 5) -> dict[sympy.Symbol, float]:
-    rng = np.random.default_rng(seed)
+    point = ReferencePoint(seed, 0.3, 1.0)
     free: set[sympy.Symbol] = set()
     for M in mats:
         free |= M.free_symbols
     internal = {s for v in variables for s in v.symbols} | {v.q for v in variables}
-    values: dict[sympy.Symbol, float] = {s: float(rng.uniform(0.3, 1.0))
-                                        for s in sorted(free - internal, key=lambda s: s.name)}
+    values = point.values(free - internal)
     for v in variables:
         if v.revolute:
-            angle = float(rng.uniform(-np.pi, np.pi))
+            angle = point.angle()
             values[v.C], values[v.S], values[v.q] = np.cos(angle), np.sin(angle), angle
         else:
-            values[v.q] = float(rng.uniform(0.3, 1.0))
+            values[v.q] = point.length()
     T = np.eye(4)
     for M in mats:
         T = T @ np.array(M.xreplace({s: sympy.Float(values[s]) for s in M.free_symbols}),

@@ -54,6 +54,7 @@ import sympy
 
 from symoro.core.equations import EquationSystem, new_system
 from symoro.core.model import Model
+from symoro.core.reference import ReferencePoint
 from symoro.geometry.loops import LoopError, solve_loops
 from symoro.kinematics.jacobian import jacobian_columns
 from symoro.kinematics.recursion import LinkRecursion, Names
@@ -113,14 +114,12 @@ def _reference(robot: Robot, symbols: set[sympy.Symbol],
     Parameters get values in [0.4, 1.2]; joints random angles; then the passive joints are
     solved numerically (:func:`symoro.geometry.loops.solve_loops`) when the loops close.
     """
-    rng = np.random.default_rng(seed)
-    # in the order of the names, not of a set: the model must not depend on hash seeds
+    point = ReferencePoint(seed, 0.4, 1.2)
     joint_symbols = [q for q in robot.joint_variables if q is not None]
-    parameters = {s: float(rng.uniform(0.4, 1.2))
-                  for s in sorted(symbols, key=lambda s: s.name) if s not in joint_symbols}
+    parameters = point.values(s for s in symbols if s not in joint_symbols)
     for _ in range(5):
         values = dict(parameters)
-        values.update({q: float(rng.uniform(-np.pi, np.pi)) for q in joint_symbols})
+        values.update(point.angles(joint_symbols))
         given = {s.name: v for s, v in values.items()}
         passive = {robot.variable(p).name for p in robot.passive_joints}
         try:

@@ -52,7 +52,6 @@ MY5 + MZ6
 from __future__ import annotations
 
 import dataclasses
-import random
 import warnings
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
@@ -62,6 +61,7 @@ import sympy
 
 from symoro.core.equations import as_basic, new_system
 from symoro.core.frames import elementary_matrix, numeric_transform, step_ops, tree_steps
+from symoro.core.reference import ReferencePoint
 from symoro.geometry.loops import LoopError, loop_solution
 from symoro.kinematics.constraints import loop_branches
 from symoro.parameters.dependencies import PolynomialForms, relations
@@ -524,13 +524,13 @@ def _relative_rotation(robot: Robot, a: int, b: int, angles: Mapping[sympy.Symbo
     ops = [(kind, as_basic(value).xreplace(dict(angles)))
            for origin, to, downward in tree_steps(robot, a, b)
            for kind, value in step_ops(robot, origin, to, downward) if kind in ("Rz", "Rx")]
-    draw = random.Random(len(active))  # two configurations in numbers: a quick test first
+    draw = ReferencePoint(len(active), 0.5, 1.5)  # two configurations: a quick test first
     free = set().union(*(value.free_symbols for _, value in ops)) - set(active) if ops \
         else set()
-    constants = {s: draw.uniform(0.5, 1.5) for s in sorted(free, key=lambda x: x.name)}
+    constants = draw.values(free)
     numbers = []
     for _ in range(2):
-        point = {**{q: draw.uniform(-3, 3) for q in active}, **constants}
+        point = {**draw.angles(active), **constants}
         numbers.append(numeric_transform([(k, float(v.xreplace(point))) for k, v in ops]))
     if np.max(np.abs(numbers[0] - numbers[1])) > 1e-9:
         return None

@@ -36,6 +36,8 @@ import sympy
 from sympy.polys.domains import QQ, RR
 from sympy.polys.rings import ring
 
+from symoro.core.reference import ReferencePoint
+
 __all__ = ["canonical", "relations", "Canonical", "PolynomialForms"]
 
 Canonical = dict[tuple[int, ...], sympy.Expr]
@@ -197,15 +199,13 @@ def _numbers(columns: Sequence[Canonical], rows: list[tuple[int, ...]],
     return A
 
 
-def _random_values(columns: Sequence[Canonical], rng: np.random.Generator,
-                   ) -> dict[sympy.Symbol, sympy.Float]:
+def _random_values(columns: Sequence[Canonical], seed: int) -> dict[sympy.Symbol, sympy.Float]:
     free: set[sympy.Symbol] = set()
     for column in columns:
         for coefficient in column.values():
             free |= coefficient.free_symbols
-    ordered = sorted(free, key=lambda s: s.name)
-    draws = rng.uniform(0.5, 1.5, len(ordered)) * rng.choice([-1.0, 1.0], len(ordered))
-    return {s: sympy.Float(float(v)) for s, v in zip(ordered, draws, strict=False)}
+    drawn = ReferencePoint(seed, 0.5, 1.5).values(free, signed=True)
+    return {s: sympy.Float(v) for s, v in drawn.items()}
 
 
 def _independent_rows(A: np.ndarray, tol: float) -> list[int]:
@@ -231,8 +231,7 @@ def relations(columns: Sequence[Canonical], *, seed: int = 0, tol: float = 1e-9,
     An empty ``{}`` is a zero column (no effect).  Columns not listed are independent.
     """
     rows = sorted({m for column in columns for m in column})
-    rng = np.random.default_rng(seed)
-    values = _random_values(columns, rng)
+    values = _random_values(columns, seed)
     A = _numbers(columns, rows, values)
     scale = np.linalg.norm(A, axis=0)
     # exact coefficients unless the functions hold decimals (a robot given by numbers)

@@ -1,5 +1,7 @@
 """Transformation matrices against Pinocchio's forward kinematics on random robots."""
 
+import warnings
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -104,8 +106,26 @@ def test_bad_frame_is_an_error():
 def test_numeric_broadcasts_over_states():
     robot = sm.Robot.serial(2, alpha=[0, sympy.pi / 2], d=[0, 1])
     th = np.linspace(-1, 1, 5)
-    T = sm.fast_dgm(robot).numeric({"th1": th, "th2": 0.3})
-    assert T.shape == (4, 4, 5)
+    model = sm.fast_dgm(robot)
+    T = model.numeric({"th1": th, "th2": 0.3}, axes="first")
+    assert T.shape == (5, 4, 4)
     for k in range(5):
-        np.testing.assert_allclose(T[..., k],
-                                   sm.fast_dgm(robot).numeric({"th1": th[k], "th2": 0.3}))
+        np.testing.assert_allclose(T[k], model.numeric({"th1": th[k], "th2": 0.3}))
+    np.testing.assert_array_equal(model.numeric({"th1": th, "th2": 0.3}, axes="last"),
+                                  np.moveaxis(T, 0, -1))
+    # the one convention: that of ResultFunction
+    from symoro.runtime import ResultFunction
+
+    np.testing.assert_array_equal(ResultFunction(model)({"th1": th, "th2": 0.3}), T)
+
+
+def test_numeric_without_axes_warns_that_they_will_come_first():
+    model = sm.fast_dgm(sm.Robot.serial(2, d=[0, 1]))
+    with pytest.warns(FutureWarning, match="axes='first'"):
+        T = model.numeric({"th1": np.zeros(3), "th2": 0.3})
+    assert T.shape == (4, 4, 3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert model.numeric({"th1": 0.1, "th2": 0.3}).shape == (4, 4)  # no array: no warning
+    with pytest.raises(ValueError, match="'first' or 'last'"):
+        model.numeric({"th1": 0.1, "th2": 0.3}, axes="middle")
