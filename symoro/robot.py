@@ -136,7 +136,20 @@ def _rebuild_robot_error(message: str, field: str | None, index: int | None) -> 
 class RobotWarning(UserWarning):
     """A value that is possible but unusual, e.g. a negative inertia: it may be meant (a
     regrouped base parameter such as ``XXR2 = XX2 - YY2`` is often negative), so the robot is
-    built and the value is only reported."""
+    built and the value is only reported.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> import symoro as sm
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("error", sm.RobotWarning)
+    ...     sm.Robot.serial(1).subs({"ZZ1": -1})
+    Traceback (most recent call last):
+    ...
+    symoro.robot.RobotWarning: ZZ of link 1 is -1 < 0: not a physical inertia (fine if it is a
+    regrouped base parameter)
+    """
 
 
 class Structure(IntEnum):

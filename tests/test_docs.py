@@ -23,19 +23,13 @@ ROOT = Path(__file__).resolve().parents[1]
 # Names still without an example: this list only shrinks.  The test fails when a name here has
 # got its example (remove it) or when a public name not here has none (write one).
 PENDING: set[str] = {
-    "symoro.BaseParameters", "symoro.Budget", "symoro.BudgetError", "symoro.IGMError",
-    "symoro.IGMModel", "symoro.IdentificationWarning", "symoro.ParError",
-    "symoro.RobotWarning", "symoro.UrdfError", "symoro.UrdfMapping", "symoro.base_parameters",
     "symoro.cli.ModelEntry", "symoro.cli.build_model", "symoro.cli.load_robot",
-    "symoro.codegen.names", "symoro.energy_model", "symoro.excitation",
-    "symoro.filtered_model", "symoro.identification.Identification",
+    "symoro.codegen.names", "symoro.identification.Identification",
     "symoro.identification.NumericBaseParameters", "symoro.identification.RegressorModel",
     "symoro.identification.Step", "symoro.identification.base_robot",
     "symoro.identification.identification_torques", "symoro.identification.signals",
-    "symoro.identify", "symoro.igm", "symoro.inverse_jacobian", "symoro.jacobian_determinant",
-    "symoro.kinematic_constraints", "symoro.kinematics.g_matrix",
-    "symoro.kinematics.g_numeric", "symoro.kinematics.jacobian_matrix", "symoro.load_urdf",
-    "symoro.models.Language", "symoro.models.Option", "symoro.notebook",
+    "symoro.kinematics.g_matrix", "symoro.kinematics.g_numeric",
+    "symoro.kinematics.jacobian_matrix", "symoro.models.Language", "symoro.models.Option",
     "symoro.notebook.ModelMenu", "symoro.notebook.RobotEditor", "symoro.notebook.RobotViewer",
     "symoro.notebook.check", "symoro.notebook.display", "symoro.runtime.CBatchModel",
     "symoro.runtime.CompiledModel", "symoro.runtime.CompilerError",
@@ -44,8 +38,7 @@ PENDING: set[str] = {
     "symoro.runtime.MissingValueError", "symoro.runtime.ResultFunction",
     "symoro.runtime.compile_model", "symoro.numeric.energies", "symoro.numeric.evaluate_along",
     "symoro.numeric.levenberg_marquardt", "symoro.numeric.simulate",
-    "symoro.numeric_base_parameters", "symoro.read_urdf", "symoro.robot.parameter_places",
-    "symoro.singularities",
+    "symoro.robot.parameter_places",
 }
 
 

@@ -51,7 +51,17 @@ _ADVICE = ("give numeric values to some parameters (robot.subs(values)), ask for
 
 
 class BudgetError(RuntimeError):
-    """A symbolic generation would exceed its work budget (terms or time)."""
+    """A symbolic generation would exceed its work budget (terms or time).
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.jacobian_determinant(sm.robots.load("rx90"), budget=sm.Budget(max_terms=2))
+    Traceback (most recent call last):
+    ...
+    symoro.core.budget.BudgetError: RX90: an element of the Jacobian: expanding it would build
+    more than 2 terms, over the term budget of 2: give numeric values to some parameters ...
+    """
 
 
 def _saturating_binomial(n: int, k: int, cap: int) -> int:
@@ -117,6 +127,16 @@ class Budget:
         :data:`MAX_SECONDS`); ``math.inf`` for none.
     clock : callable, optional
         The time source (default ``time.monotonic``): tests may pass their own.
+
+    Examples
+    --------
+    >>> import sympy
+    >>> import symoro as sm
+    >>> sm.Budget()                         # the defaults MAX_TERMS and MAX_SECONDS
+    Budget(max_terms=50000, max_seconds=120.0)
+    >>> x, y = sympy.symbols("x y")
+    >>> sm.Budget(max_terms=4).expand((x + y) ** 3, "a cube")     # four terms: within the limit
+    x**3 + 3*x**2*y + 3*x*y**2 + y**3
     """
 
     def __init__(self, max_terms: int | None = None, max_seconds: float | None = None, *,

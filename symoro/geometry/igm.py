@@ -96,7 +96,17 @@ _COLUMNS = {"s": 0, "n": 1, "a": 2, "P": 3}
 
 
 class IGMError(ValueError):
-    """No closed-form inverse geometric model by the method asked for."""
+    """No closed-form inverse geometric model by the method asked for.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.igm(sm.robots.load("planar2r"), method="pieper")
+    Traceback (most recent call last):
+    ...
+    symoro.geometry.igm.IGMError: Planar2R: Pieper's method is for six joints and a full pose
+    (guide §2.3.6)
+    """
 
 
 def pose_values(T: Any) -> dict[str, float]:
@@ -615,6 +625,17 @@ class IGMModel(Model):
     variable of joint ``joints[k]``; outputs ``th1_1 … th6_8`` (variable, solution).  For
     the numeric method the equations are those of the fast DGM ``0Tn``, on whose Jacobian
     :func:`symoro.numeric.ik.igm_solver` iterates.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> model = sm.igm(sm.robots.load("stanford"))
+    >>> model.joints, model.outputs[:2]
+    ((1, 2, 3, 4, 5, 6), (th1_1, th2_1))
+    >>> q = {"th1": 0.2, "th2": 0.5, "r3": 0.7, "th4": -0.4, "th5": 0.9, "th6": 0.3}
+    >>> T = sm.fast_dgm(model.robot).numeric({**q, "RL2": 0.154})
+    >>> [round(float(v), 6) for v in model.solutions(T, {"RL2": 0.154})[0]]   # q is solution 1
+    [0.2, 0.5, 0.7, -0.4, 0.9, 0.3]
     """
 
     joints: tuple[int, ...] = ()
@@ -929,6 +950,15 @@ def igm(robot: Robot, method: str = "paul", n: int | None = None, *,
         When an expansion would exceed the budget (a parameter such as
         ``(1 + sqrt(2))**(10**6)``), before it is made, or the time budget is spent: give
         numeric values (``robot.subs(values)``) or use ``"numeric"``.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> model = sm.igm(sm.robots.load("stanford"))
+    >>> model.result.shape                  # every solution branch: eight, of six joints
+    (8, 6)
+    >>> model.steps[2]                      # the prismatic joint 3, by an equation of type 1
+    (3, 'type 1', 'U2[2,4]')
     """
     n, frames, variables, use = _request(robot, method, n, use)
     joints = tuple(v.j for v in variables)

@@ -95,6 +95,15 @@ def energy_model(robot: Robot, *, base: bool = True, rotor: bool = True) -> Regr
     RegressorModel
         ``result`` is the row ``h`` (one column per parameter), its non-zero entries the
         outputs ``H{parameter}``: ``h χ`` is the kinetic plus potential energy.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> model = sm.energy_model(sm.robots.load("planar2r"))
+    >>> model.result.shape, model.outputs[:3]       # one row h, a column per base parameter
+    ((1, 7), (HZZR1, HMXR1, HMY1))
+    >>> [p.name for p in model.parameters]
+    ['ZZR1', 'MXR1', 'MY1', 'ZZ2', 'MX2', 'MY2', 'IA2']
     """
     check_identifiable_robot(robot, "energy_model")
     _, parameters = identification_parameters(robot, base, friction=False, rotor=rotor)

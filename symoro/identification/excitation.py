@@ -13,6 +13,8 @@ periodic (the data can be averaged over periods) and with analytic derivatives.
 condition number of the observation matrix with unit columns, within bounds on the
 amplitudes of q − q0, q̇ and q̈.
 
+Examples
+--------
 >>> import numpy as np
 >>> import symoro as sm
 >>> trajectory = fourier(sm.robots.load("rx90"), harmonics=3, frequency=0.2, seed=1)

@@ -114,6 +114,15 @@ def filtered_model(robot: Robot, *, base: bool = True, friction: bool = True,
     RegressorModel
         ``result`` is ``[D1 | D2]`` (rows: the joints; twice as many columns as
         ``parameters``), entries ``DEP{j}{p}`` and ``DLQ{j}{p}``; inputs q and q̇ only.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> model = sm.filtered_model(sm.robots.load("planar2r"))
+    >>> model.result.shape, len(model.parameters)   # [D1 | D2]: two blocks of 11 columns
+    ((2, 22), 11)
+    >>> model.outputs[:2], model.inputs             # no accelerations among the inputs
+    ((DEP1ZZR1, DEP1ZZ2), (G2, L1, QP1, QP2, th1, th2))
     """
     check_identifiable_robot(robot, "filtered_model")
     symbolic, parameters = identification_parameters(robot, base, friction=friction,

@@ -71,7 +71,25 @@ Array = np.ndarray
 
 
 class IdentificationWarning(UserWarning):
-    """The data do not identify the parameters well (rank, conditioning, large %σ)."""
+    """The data do not identify the parameters well (rank, conditioning, large %σ).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> import numpy as np
+    >>> import symoro as sm
+    >>> W = sm.dim(sm.robots.load("planar2r").subs(sm.robots.values("planar2r")))
+    >>> t = np.linspace(0.0, 4.0, 401)
+    >>> still = {"th1": np.sin(t), "QP1": np.cos(t), "QDP1": -np.sin(t),
+    ...          "th2": 0 * t, "QP2": 0 * t, "QDP2": 0 * t}          # joint 2 never moves
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("error", sm.IdentificationWarning)
+    ...     sm.identify(W, still, identification_torques(W, still))
+    Traceback (most recent call last):
+    ...
+    symoro.identification.identify.IdentificationWarning: W has rank 6 < 9 parameters: the data
+    do not separate IA2, FS2, FV2 (badly excited trajectory: ...)
+    """
 
 
 @dataclass(frozen=True)
@@ -450,6 +468,18 @@ def identify(model: RegressorModel, samples: Mapping[Any, Any], torques: Any, *,
     -------
     Identification
         Warnings are also issued as :class:`IdentificationWarning`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import symoro as sm
+    >>> W = sm.dim(sm.robots.load("planar2r").subs(sm.robots.values("planar2r")))
+    >>> t = np.linspace(0.0, 4.0, 401)
+    >>> samples = {"th1": np.sin(t), "QP1": np.cos(t), "QDP1": -np.sin(t),
+    ...            "th2": np.sin(2 * t), "QP2": 2 * np.cos(2 * t), "QDP2": -4 * np.sin(2 * t)}
+    >>> result = identify(W, samples, identification_torques(W, samples))   # exact torques
+    >>> result.rank, [round(float(v), 4) for v in result.estimates][:4]
+    (9, [0.4365, 1.0, 0.2, 0.1])
     """
     given = _as_samples(samples)
     Y = _torques(model, torques, _length(given))

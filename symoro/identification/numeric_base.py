@@ -221,6 +221,14 @@ def numeric_base_parameters(robot: Robot, values: Mapping[str, float] | None = N
     Returns
     -------
     NumericBaseParameters
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> robot = sm.robots.load("planar2r")
+    >>> result = numeric_base_parameters(robot, values=sm.robots.values("planar2r"))
+    >>> result.rank, result.independent[:5]     # 11, as sm.base_parameters finds
+    (11, ('ZZ1', 'MX1', 'MY1', 'FS1', 'FV1'))
     """
     check_identifiable_robot(robot, "numeric_base_parameters")
     rng = np.random.default_rng(seed)

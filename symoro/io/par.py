@@ -114,6 +114,17 @@ class ParError(ValueError):
         The key concerned, in its canonical spelling (``ant``, ``XX``, ``NL``…).
     reason : str
         The message without its location.
+
+    Examples
+    --------
+    >>> from symoro.io.par import ParError, loads_par
+    >>> try:
+    ...     loads_par("NL = 2\\nNJ = 2\\nSigma = {0, 3}", filename="arm.par")
+    ... except ParError as error:
+    ...     print(error.file, error.line, error.field)
+    ...     print(error.reason)
+    arm.par 3 sigma
+    sigma of frame 2 is 3: expected 0 (revolute), 1 (prismatic) or 2 (fixed frame)
     """
 
     def __init__(self, reason: str, *, file: str = "<string>", line: int | None = None,

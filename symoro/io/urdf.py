@@ -92,6 +92,16 @@ class UrdfError(ValueError):
         The element, as ``<joint name="elbow">``.
     reason : str
         The message without its location.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> try:
+    ...     sm.load_urdf('''<robot name="r"><link name="a"/><link name="b"/>
+    ... <joint name="j" type="planar"><parent link="a"/><child link="b"/></joint></robot>''')
+    ... except sm.UrdfError as error:
+    ...     print(error.line, error.element, error.reason)
+    2 <joint name="j"> joint type 'planar' (a 3-DOF planar joint) is not supported: ...
     """
 
     def __init__(self, reason: str, *, file: str = "<string>", line: int | None = None,

@@ -169,6 +169,16 @@ class UrdfMapping:
         The joints held fixed (``lock=``) and their positions.
     document : UrdfDocument
         The URDF read (visual geometry, file, text).
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> mapping = sm.read_urdf('''<robot name="slider"><link name="rail"/><link name="cart"/>
+    ...   <joint name="x" type="prismatic"><parent link="rail"/><child link="cart"/>
+    ...   <axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
+    ... </robot>''')
+    >>> mapping.joints, mapping.links["cart"].frame, mapping.limits[1].upper
+    ({'x': 1}, 1, 1.0)
     """
 
     robot: Robot
@@ -666,6 +676,18 @@ def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
     UrdfError
         Naming the file, line and element: unsafe or malformed XML, a closed chain, a mimic
         joint, an unsupported joint type, …
+
+    Examples
+    --------
+    >>> mapping = read_urdf('''<robot name="arm2">
+    ...   <link name="base"/><link name="upper"/><link name="fore"/>
+    ...   <joint name="shoulder" type="continuous"><parent link="base"/><child link="upper"/>
+    ...     <axis xyz="0 0 1"/></joint>
+    ...   <joint name="elbow" type="continuous"><parent link="upper"/><child link="fore"/>
+    ...     <origin xyz="0.4 0 0"/><axis xyz="0 0 1"/></joint>
+    ... </robot>''', lock={"elbow": 0.5})
+    >>> mapping.joints, mapping.locked, mapping.robot.frame(2).sigma    # the elbow: a fixed frame
+    ({'shoulder': 1}, {'elbow': 0.5}, 2)
     """
     document = parse_urdf(source)
     if mimic not in ("refuse", "independent"):
@@ -726,6 +748,8 @@ def load_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
     With ``symbolic=True`` the constants are named (``D3``, ``XX2``…): their numbers are
     ``read_urdf(source, symbolic=True).values``.
 
+    Examples
+    --------
     >>> load_urdf('''<robot name="slider"><link name="rail"/><link name="cart"/>
     ...   <joint name="x" type="prismatic"><parent link="rail"/><child link="cart"/>
     ...   <axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>

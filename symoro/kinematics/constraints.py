@@ -326,6 +326,16 @@ def kinematic_constraints(robot: Robot) -> Model:
     ------
     ValueError
         If the robot has no loop, or the loops do not determine the passive joints.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> robot = sm.robots.load("sr400")
+    >>> robot.passive_joints, robot.active_joints
+    ((3, 8, 9), (1, 2, 4, 5, 6, 7))
+    >>> model = sm.kinematic_constraints(robot)
+    >>> model.result.shape, model.outputs[:2]       # W: three passive joints by six active ones
+    ((3, 6), (W_3_2, W_3_7))
     """
     es, W = _build(robot, accelerations=True)
     return es.model("ckel", W, robot=robot,

@@ -405,6 +405,15 @@ def jacobian_determinant(robot: Robot, n: int | None = None, i: int | None = Non
         lengths: ``det(J Jᵀ)`` of about 10^8 terms), before it is made: give numeric values
         (``robot.subs(values)``), ask for fewer rows or columns, or compute
         ``numpy.linalg.det`` of ``sm.jacobian(robot, n, i, j).numeric(values)``.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> model = sm.jacobian_determinant(sm.robots.load("rx90"))
+    >>> model.outputs
+    (DJ1, DJ2, DJ3, DETJ)
+    >>> model.equations[-1]                 # the constant D3 RL4 times the three factors
+    (DETJ, D3*DJ1*DJ2*DJ3*RL4)
     """
     es, trig, coefficient, factors, (n, i, j) = _determinant(robot, n, i, j, rows, columns,
                                                              budget)
@@ -430,6 +439,12 @@ def singularities(robot: Robot, n: int | None = None, i: int | None = None,
     where one of them vanishes.  Constant factors (lengths, signs) are left out.  The
     arguments and the :class:`~symoro.core.budget.BudgetError` are those of
     :func:`jacobian_determinant`.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> sm.singularities(sm.robots.load("rx90"))    # the elbow, the wrist and the shoulder
+    [cos(th3), sin(th5), D3*cos(th2) - RL4*sin(th2 + th3)]
     """
     _, trig, _, factors, _ = _determinant(robot, n, i, j, rows, columns, budget)
     out = []
@@ -471,6 +486,15 @@ def inverse_jacobian(robot: Robot, n: int | None = None, i: int | None = None,
         When the chain does not have six joints, or the Jacobian has no block-triangular
         form with blocks of size three at most (its symbolic inverse would be large): then
         invert ``jacobian(robot, n, i, j).numeric(values)`` numerically instead.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> model = sm.inverse_jacobian(sm.robots.load("rx90"))       # the inverse of 3J6,4
+    >>> model.result.shape, model.result[:3, 3:].is_zero_matrix    # q̇1…q̇3: from V of O4 alone
+    ((6, 6), True)
+    >>> model.outputs[:3]
+    (JI1_3, JI2_2, JI3_1)
     """
     if i is None and j is None:
         n, i, j = simplest_frames(robot, n)

@@ -13,6 +13,8 @@
 The widgets need the ``notebook`` extra (ipywidgets, meshcat, matplotlib); they are imported
 on first use, so that ``import symoro`` stays light.
 
+Examples
+--------
 >>> import symoro.notebook as nb
 >>> sorted(nb.__all__)[:3]
 ['ModelMenu', 'RobotEditor', 'RobotViewer']

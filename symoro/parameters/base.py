@@ -737,6 +737,15 @@ def base_parameters(robot: Robot, *, friction: bool = True, rotor: bool = True,
     -------
     BaseParameters
         ``robot`` is the robot of base parameters; ``relations`` the regrouping relations.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> result = sm.base_parameters(sm.robots.load("planar2r"))
+    >>> [p.name for p in result.parameters]
+    ['ZZR1', 'MXR1', 'MY1', 'FS1', 'FV1', 'ZZ2', 'MX2', 'MY2', 'IA2', 'FS2', 'FV2']
+    >>> len(result.standard), len(result.no_effect), result.grouped     # 26 = 11 + 13 + 2
+    (26, 13, ('IA1', 'M2'))
     """
     check_identifiable_robot(robot, "base_parameters")
     standard = standard_parameters(robot, friction=friction, rotor=rotor)

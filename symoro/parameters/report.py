@@ -68,6 +68,15 @@ class BaseParameters:
         Standard parameters grouped into others (eq. 3.63).
     steps : tuple of Step
         The rules applied, in order.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> result = sm.base_parameters(sm.robots.load("planar2r"))
+    >>> result.relations                    # the grouped parameters, in the table's own entries
+    {ZZR1: IA1 + L1**2*M2 + ZZ1, MXR1: L1*M2 + MX1}
+    >>> result.grouped, result.robot.link(1).ZZ
+    (('IA1', 'M2'), ZZR1)
     """
 
     robot: Robot
