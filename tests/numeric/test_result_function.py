@@ -92,9 +92,10 @@ def test_model_numeric_keeps_result_axes_first():
     model = sm.fast_dgm(robot)
     th = np.linspace(-1, 1, 5)
     stacked = ResultFunction(model)({"th1": th, "th2": 0.3})
-    numeric = model.numeric({"th1": th, "th2": 0.3})
+    numeric = model.numeric({"th1": th, "th2": 0.3}, axes="last")
     assert stacked.shape == (5, 4, 4) and numeric.shape == (4, 4, 5)
     np.testing.assert_array_equal(np.moveaxis(numeric, -1, 0), stacked)
+    np.testing.assert_array_equal(model.numeric({"th1": th, "th2": 0.3}, axes="first"), stacked)
     q1 = sympy.Symbol("th1", real=True)
     np.testing.assert_array_equal(model.numeric({q1: 0.2, "th2": 0.3}),
                                   ResultFunction(model)(th1=0.2, th2=0.3))
