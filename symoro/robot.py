@@ -7,7 +7,9 @@ closed loops (guide §1.5) frames 1..NL are the links of the equivalent tree, fr
 are the cut joints and frames NJ+1..NF (σ = 2) are the frames aligned with them on the other
 side of each cut.
 
-Everything here is data: the models are free functions that read a :class:`Robot`.
+Everything here is data: the models are free functions that read a :class:`Robot`.  The rules
+a valid table obeys are checked by :mod:`symoro.robot_checks`, which reports what is wrong as
+data; this module raises it as a :class:`RobotError`.
 
 Examples
 --------
@@ -33,6 +35,22 @@ from typing import Any, Mapping, Sequence, SupportsIndex, TypeAlias, TypeVar
 import sympy
 
 from symoro import services
+from symoro.robot_checks import (
+    Problem,
+    antecedent_problem,
+    frame_problem,
+    length_problem,
+    not_real,
+    numbering_problem,
+    overrides_problem,
+    size_problem,
+    state_clash_problem,
+    structure_problem,
+    symbol_name_problem,
+    symbol_names_problem,
+    text_problem,
+    transform_problem,
+)
 
 __all__ = [
     "Structure",
@@ -129,6 +147,12 @@ class RobotError(ValueError):
         return (_rebuild_robot_error, (str(self), self.field, self.index))
 
 
+def _raise(problem: Problem | None) -> None:
+    """Raise the problem a check found (:mod:`symoro.robot_checks`) as a :class:`RobotError`."""
+    if problem is not None:
+        raise RobotError(problem.message, field=problem.field, index=problem.index)
+
+
 def _rebuild_robot_error(message: str, field: str | None, index: int | None) -> RobotError:
     return RobotError(message, field=field, index=index)
 
@@ -211,17 +235,7 @@ def check_sizes(nl: int, nj: int, nf: int) -> None:
     ...
     symoro.robot.RobotError: expected NF = 2*NJ - NL = 4 for 1 loop(s), got 3
     """
-    if nl < 1:
-        raise RobotError(f"expected at least one link, got NL = {nl}", field="NL")
-    if nj < nl:
-        raise RobotError(f"expected NJ >= NL = {nl} (each link has a joint), got {nj}",
-                         field="NJ")
-    loops = nj - nl
-    if loops and nf != nj + loops:
-        raise RobotError(f"expected NF = 2*NJ - NL = {nj + loops} for {loops} loop(s), "
-                         f"got {nf}", field="NF")
-    if nf < nj:
-        raise RobotError(f"expected NF >= NJ = {nj}, got {nf}", field="NF")
+    _raise(size_problem(nl, nj, nf))
 
 
 def check_structure(structure: Structure | int, nl: int, nj: int, ant: Sequence[int]) -> None:
@@ -240,86 +254,13 @@ def check_structure(structure: Structure | int, nl: int, nj: int, ant: Sequence[
     symoro.robot.RobotError: Type = 0 (simple chain) needs a(j) = j - 1, but a(2) = 0: \
 expected Type = 1 (tree)
     """
-    structure = _as_structure(structure)
-    loops = nj - nl
-    if loops and structure != Structure.CLOSED_LOOP:
-        raise RobotError(f"Type = {int(structure)} but NJ = {nj} > NL = {nl} means {loops} "
-                         f"closed loop(s): expected Type = 2", field="Type")
-    if not loops and structure == Structure.CLOSED_LOOP:
-        raise RobotError(f"Type = 2 (closed loop) needs NJ > NL, got NJ = NL = {nl}",
-                         field="Type")
-    if structure == Structure.SIMPLE:
-        for j, a in enumerate(ant, start=1):
-            if a != j - 1:
-                raise RobotError(f"Type = 0 (simple chain) needs a(j) = j - 1, but "
-                                 f"a({j}) = {a}: expected Type = 1 (tree)", field="Type")
+    _raise(structure_problem(int(_as_structure(structure)), nl, nj, ant))
 
 
 def _check_antecedents(ant: Sequence[int]) -> None:
-    """a(j) names a frame, the antecedents lead back to the base and a(j) < j (guide §1.4).
-
-    Linear in NF: each frame is walked once, and a walk stops at the first frame already
-    known to lead back to the base (a chain of 1,000 frames is checked in milliseconds).
-    """
-    nf = len(ant)
-    for j, a in enumerate(ant, start=1):
-        if not 0 <= a <= nf:
-            raise RobotError(f"a({j}) = {a} is not a frame: expected 0 (the base) to {nf}",
-                             field="ant", index=j)
-    reaches_base = [False] * (nf + 1)
-    reaches_base[0] = True
-    for j in range(1, nf + 1):
-        path: dict[int, int] = {}  # frame -> its place on the walk, to name a cycle
-        k = j
-        while not reaches_base[k] and k not in path:
-            path[k] = len(path)
-            k = ant[k - 1]
-        if not reaches_base[k]:
-            walk = list(path)
-            cycle = [*walk[path[k]:], k]
-            raise RobotError("the antecedents form a cycle " + " -> ".join(map(str, cycle))
-                             + ": every frame must lead back to the base 0",
-                             field="ant", index=cycle[0])
-        for frame in path:
-            reaches_base[frame] = True
-    for j, a in enumerate(ant, start=1):
-        if a >= j:
-            raise RobotError(f"a({j}) = {a}: expected a({j}) < {j} (number the frames from "
-                             f"the base outwards)", field="ant", index=j)
-
-
-def symbol_name_problem(name: str) -> str | None:
-    """What is wrong with ``name`` as a symbol name, or None if it is a valid one.
-
-    A symbol name is an ASCII identifier (letters, digits, ``_``, not starting with a
-    digit) not starting with ``__`` (symoro's own placeholders): the names the ``.par``
-    grammar reads.  Keywords (``lambda``, ``if``) are valid names: the ``.par`` grammar
-    reads them and every printer renames them (:mod:`symoro.codegen.names`).
-
-    >>> symbol_name_problem("th1") is None, symbol_name_problem("a b")
-    (True, "'a b' is not an identifier (ASCII letters, digits and _)")
-
-    Examples
-    --------
-    >>> from symoro.robot import symbol_name_problem
-    >>> symbol_name_problem("th1") is None
-    True
-    >>> symbol_name_problem("a b")
-    "'a b' is not an identifier (ASCII letters, digits and _)"
-    """
-    if not (name.isascii() and name.isidentifier()):
-        return f"{name!r} is not an identifier (ASCII letters, digits and _)"
-    if name.startswith("__"):
-        return f"{name!r} starts with __ (reserved for symoro's placeholders)"
-    return None
-
-
-def _check_text(text: str, field: str) -> None:
-    """A robot's name reaches listings and generated code: no NUL or control character."""
-    bad = sorted({ch for ch in text if ord(ch) < 32 or 127 <= ord(ch) < 160})
-    if bad:
-        raise RobotError(f"the {field} contains control character(s) "
-                         f"{', '.join(repr(ch) for ch in bad)}", field=field)
+    """a(j) names a frame, the antecedents lead back to the base and a(j) < j (guide §1.4):
+    :func:`symoro.robot_checks.antecedent_problem`, raised."""
+    _raise(antecedent_problem(ant))
 
 
 #: The fields a model may compute (the IDM's GAMj, the DDM's QDPj, the loops' passive QPj):
@@ -366,21 +307,9 @@ def _check_names(robot: "Robot") -> None:
     symbol is both a joint's ``QP``, ``QDP`` or ``GAM`` and a parameter: a model would
     compute the one and read the other (a joint variable used as a parameter is checked with
     the joint variables)."""
-    _check_text(robot.name, "name")
-    for key, index, value in _places(robot):
-        for symbol in sorted(value.free_symbols, key=str):
-            problem = symbol_name_problem(str(symbol))
-            if problem is not None:
-                raise RobotError(f"{key} ({index}): the symbol name {problem}",
-                                 field=key, index=index)
-    computed = {symbol: (key, index) for key, index, value in _places(robot)
-                if key in _COMPUTED_FIELDS for symbol in value.free_symbols}
-    for key, index, symbols in parameter_places(robot):
-        for symbol in sorted(symbols & computed.keys(), key=str):
-            where, j = computed[symbol]
-            raise RobotError(f"{key} ({index}): {symbol} is also the {where} of joint {j}: "
-                             f"a symbol is either a joint's state or a parameter (rename one)",
-                             field=key, index=index)
+    _raise(text_problem(robot.name, "name"))
+    _raise(symbol_names_problem(_places(robot)))
+    _raise(state_clash_problem(_places(robot), parameter_places(robot), _COMPUTED_FIELDS))
 
 
 def indexed_name(base: str, *indices: int, wide: bool = False) -> str:
@@ -542,22 +471,6 @@ def _vector(values: Sequence[object], size: int, name: str) -> tuple[Expr, ...]:
     return tuple(_as_expr(v, f"{name}[{i}]", name, i + 1) for i, v in enumerate(values))
 
 
-def _check_length(key: str, values: Sequence[object], size: int, what: str) -> None:
-    if len(values) != size:
-        raise RobotError(f"{key}: expected {size} values (one per {what}), got {len(values)}",
-                         field=key)
-
-
-def _check_overrides(columns: Mapping[str, Sequence[object]] | None, keys: Sequence[str],
-                     size: int, what: str) -> None:
-    """Known keys and one value per link (or joint): a longer list is not cut short."""
-    for key, values in (columns or {}).items():
-        if key not in keys:
-            raise RobotError(f"unknown {what} field {key!r}: expected one of "
-                             f"{', '.join(keys)}", field=key)
-        _check_length(key, values, size, what)
-
-
 def _default_structure(nl: int, nj: int, ant: Sequence[int]) -> Structure:
     if nj > nl:
         return Structure.CLOSED_LOOP
@@ -586,31 +499,6 @@ def _place(key: str, index: int) -> str:
     return f"{key} of {kind} {index}"
 
 
-def _not_real(value: sympy.Basic) -> bool:
-    """True if a numeric part of ``value`` is not real: ``sqrt(-1)``, ``(-8)^(1/3)``,
-    ``(-1)^(1/7)*L``.  Symbolic parts are left alone (``sqrt(L1 - 10)`` is allowed): the
-    symbols are real and their values unknown."""
-    stack = [value]
-    while stack:
-        node = stack.pop()
-        if node.is_Atom:
-            if node.is_real is False:  # I; symbols are real, numbers real but I
-                return True
-            continue
-        if node.free_symbols:
-            stack.extend(node.args)
-            continue
-        real = node.is_real
-        if real is None and node.is_number:
-            # SymPy cannot decide (e.g. nested radicals): a numeric value can
-            real = node.evalf(15, chop=True).is_real
-        if real is False:
-            return True
-    return False
-
-
-#: Tolerance of the rigid-transform check of a numeric Z (values typed with 15 digits).
-_Z_TOLERANCE = 1e-9
 #: Dynamic parameters that are positive for a physical body but may be meant otherwise.
 _WARN_IF_NEGATIVE = ("XX", "YY", "ZZ", "IA")
 
@@ -633,28 +521,7 @@ def _check_physical(links: Sequence[Link], z: Sequence[Expr]) -> None:
                 warnings.warn(f"{key} of link {link.j} is {value} < 0: not a physical "
                               f"inertia (fine if it is a regrouped base parameter)",
                               RobotWarning, stacklevel=6)
-    _check_transform(z)
-
-
-def _check_transform(z: Sequence[Expr]) -> None:
-    """Z = [R p; 0 0 0 1] with R a rotation (orthonormal, det +1) when R is numeric."""
-    for index in range(12, 16):
-        expected = 1 if index == 15 else 0
-        value = z[index]
-        # 0.0 and 1.0 (floats from a numeric transform) are as good as the integers
-        if not (value.is_number and value.is_real
-                and abs(float(value) - expected) <= _Z_TOLERANCE):
-            raise RobotError(f"Z[{index + 1}] is {z[index]}: the last row of the 4x4 "
-                             f"transform Z must be 0 0 0 1", field="Z", index=index + 1)
-    rotation = sympy.Matrix(3, 3, [z[4 * i + k] for i in range(3) for k in range(3)])
-    if rotation.free_symbols:
-        return  # a symbolic rotation is the user's to keep orthonormal
-    values = rotation.evalf(15)
-    error = values * values.T - sympy.eye(3)
-    if max(abs(e) for e in error) > _Z_TOLERANCE or values.det() <= 0:
-        raise RobotError(f"Z: the rotation part {list(rotation)} is not a rotation "
-                         f"(expected R R^T = I and det R = +1): Z must be a rigid transform",
-                         field="Z")
+    _raise(transform_problem(z))
 
 
 _Row = TypeVar("_Row", Frame, Link, Joint)
@@ -704,7 +571,7 @@ class Robot:
         _check_antecedents(ant)
         check_structure(self.structure, self.nl, self.nj, ant)
         for frame in self.frames:
-            self._check_frame(frame)
+            _raise(frame_problem(frame, self.nl, self.nj))
         for joint in self.joints:
             if joint.eta not in (0, 1):
                 raise RobotError(f"eta of joint {joint.j} is {joint.eta}: expected 0 (rigid) "
@@ -735,38 +602,7 @@ class Robot:
             ("frame", self.frames, 1, self.nf), ("link", self.links, first, self.nl),
             ("joint", self.joints, 1, self.nj))
         for kind, rows, start, last in tables:
-            if len(rows) != last + 1 - start:
-                raise RobotError(f"expected {last + 1 - start} {kind}s ({start}..{last}), "
-                                 f"got {len(rows)}")
-            for k, row in enumerate(rows, start=start):
-                if row.j != k:
-                    raise RobotError(f"{kind} {k} is numbered {row.j}", index=k)
-
-    def _check_frame(self, frame: Frame) -> None:
-        k = frame.j
-        if k > self.nl and frame.ant > self.nl:
-            raise RobotError(f"ant of frame {k}: a loop frame must hang on a link "
-                             f"(<= NL = {self.nl}), got {frame.ant}", field="ant", index=k)
-        if frame.sigma not in (0, 1, 2):
-            raise RobotError(f"sigma of frame {k} is {frame.sigma}: expected 0 (revolute), "
-                             f"1 (prismatic) or 2 (fixed frame)", field="sigma", index=k)
-        if frame.mu not in (0, 1):
-            raise RobotError(f"mu of frame {k} is {frame.mu}: expected 1 (active) or "
-                             f"0 (passive)", field="mu", index=k)
-        if k > self.nj and frame.sigma != 2:
-            raise RobotError(f"sigma of frame {k}: the frames closing a loop are fixed "
-                             f"(sigma = 2), got {frame.sigma}", field="sigma", index=k)
-        if k <= self.nj and frame.sigma != 2:
-            value = frame.theta if frame.sigma == 0 else frame.r
-            name = "theta" if frame.sigma == 0 else "r"
-            q = frame.q
-            if q is None:
-                raise RobotError(
-                    f"{name} of frame {k}: the joint variable must be a symbol "
-                    f"(plus a constant offset), got {value}", field=name, index=k)
-            if sympy.diff(value, q) != 1:
-                raise RobotError(f"{name} of frame {k}: expected {q} plus a constant, "
-                                 f"got {value}", field=name, index=k)
+            _raise(numbering_problem(kind, rows, start, last))
 
     def _check_values(self) -> None:
         """Each joint its own variable, used nowhere else; real values; physical data.
@@ -787,7 +623,7 @@ class Robot:
                                  field=where[0], index=frame.j)
             owners[q] = where
         for key, index, value in _places(self):
-            if _not_real(value):
+            if not_real(value):
                 raise RobotError(f"{_place(key, index)} is {value}, which is not a real "
                                  f"number: complex values are refused", field=key, index=index)
             for q in value.free_symbols & owners.keys():
@@ -836,42 +672,18 @@ class Robot:
         nf = len(sigma)
         ant = list(ant) if ant is not None else list(range(nf))
         mu = list(mu) if mu is not None else [1] * nf
-        zeros = [0] * nf
         wide = nf >= 10
-        if theta is None:
-            theta = [_sym(indexed_name("th", j, wide=wide)) if s == 0 else 0
-                     for j, s in enumerate(sigma, start=1)]
-        if r is None:
-            r = [_sym(indexed_name("r", j, wide=wide)) if s == 1 else 0
-                 for j, s in enumerate(sigma, start=1)]
-        columns = {"gamma": gamma or zeros, "b": b or zeros, "alpha": alpha or zeros,
-                   "d": d or zeros, "theta": theta, "r": r}
+        columns = _transform_columns(sigma, wide, gamma=gamma, b=b, alpha=alpha, d=d,
+                                     theta=theta, r=r)
         for key, values in {"ant": ant, "mu": mu, **columns}.items():
-            _check_length(key, values, nf, "frame")
-        if nj is None:
-            nj = nf if nl is None else nf - (nf - nl) // 2
-        if nl is None:
-            nl = 2 * nj - nf
+            _raise(length_problem(key, values, nf, "frame"))
+        nl, nj = _link_and_joint_counts(nf, nl, nj)
         if structure is None:
             structure = _default_structure(nl, nj, ant)
-        frames = tuple(
-            Frame(j=j, ant=_as_int(ant[j - 1], "ant", j), sigma=_as_int(sigma[j - 1], "sigma", j),
-                  mu=_as_int(mu[j - 1], "mu", j),
-                  **{key: _as_expr(columns[key][j - 1], f"{key} of frame {j}", key, j)
-                     for key in columns})
-            for j in range(1, nf + 1))
+        frames = _frames(ant, sigma, mu, columns)
         first = 0 if is_floating or is_mobile else 1
-        _check_overrides(dynamics, DYNAMIC_FIELDS, nl + 1 - first, "link")
-        _check_overrides(joints, JOINT_FIELDS, nj, "joint")
-        links = tuple(default_link(j, wide=wide, overrides=dynamics, index=j - first)
-                      for j in range(first, nl + 1))
-        joint_rows = tuple(default_joint(j, wide=wide, overrides=joints)
-                           for j in range(1, nj + 1))
-        unknown = set(base) - set(BASE_FIELDS)
-        if unknown:
-            raise RobotError(f"unknown base field(s): {', '.join(sorted(unknown))}")
-        extra = {key: _vector(value, 16 if key == "Z" else 3, key)
-                 for key, value in base.items()}
+        links, joint_rows = _dynamic_rows(nl, nj, first, wide, dynamics, joints)
+        extra = _base_vectors(base)
         return cls(name=name, nl=nl, nj=nj, nf=nf, structure=_as_structure(structure),
                    frames=frames, links=links, joints=joint_rows,
                    is_floating=is_floating, is_mobile=is_mobile, **extra)
@@ -1104,6 +916,65 @@ def _exprs(changes: Mapping[str, object], kind: str, j: int) -> dict[str, Any]:
     ints = {"ant", "sigma", "mu", "eta", "j"}
     return {k: (_as_int(v, k, j, kind) if k in ints else _as_expr(v, f"{k} of {kind} {j}", k, j))
             for k, v in changes.items()}
+
+
+def _transform_columns(sigma: Sequence[int], wide: bool,
+                       **given: Sequence[object] | None) -> dict[str, Sequence[object]]:
+    """The six transform columns of :meth:`Robot.from_table`, the missing ones by default:
+    zeros, but θj = thj for a revolute joint and rj = rj for a prismatic one."""
+    zeros = [0] * len(sigma)
+    theta, r = given["theta"], given["r"]
+    if theta is None:
+        theta = [_sym(indexed_name("th", j, wide=wide)) if s == 0 else 0
+                 for j, s in enumerate(sigma, start=1)]
+    if r is None:
+        r = [_sym(indexed_name("r", j, wide=wide)) if s == 1 else 0
+             for j, s in enumerate(sigma, start=1)]
+    # ``or``, not ``is None``: an empty column also takes the default, as it always has
+    return {"gamma": given["gamma"] or zeros, "b": given["b"] or zeros,
+            "alpha": given["alpha"] or zeros, "d": given["d"] or zeros, "theta": theta, "r": r}
+
+
+def _link_and_joint_counts(nf: int, nl: int | None, nj: int | None) -> tuple[int, int]:
+    """NL and NJ from NF = 2 NJ - NL (guide eq. 1.5) when one or both are not given."""
+    if nj is None:
+        nj = nf if nl is None else nf - (nf - nl) // 2
+    if nl is None:
+        nl = 2 * nj - nf
+    return nl, nj
+
+
+def _frames(ant: Sequence[int], sigma: Sequence[int], mu: Sequence[int],
+            columns: Mapping[str, Sequence[object]]) -> tuple[Frame, ...]:
+    """The rows of the geometric table, from its columns (one value per frame each)."""
+    return tuple(
+        Frame(j=j, ant=_as_int(ant[j - 1], "ant", j), sigma=_as_int(sigma[j - 1], "sigma", j),
+              mu=_as_int(mu[j - 1], "mu", j),
+              **{key: _as_expr(columns[key][j - 1], f"{key} of frame {j}", key, j)
+                 for key in columns})
+        for j in range(1, len(sigma) + 1))
+
+
+def _dynamic_rows(nl: int, nj: int, first: int, wide: bool,
+                  dynamics: Mapping[str, Sequence[object]] | None,
+                  joints: Mapping[str, Sequence[object]] | None,
+                  ) -> tuple[tuple[Link, ...], tuple[Joint, ...]]:
+    """Links ``first..NL`` and joints 1..NJ: default symbols, but for the columns given."""
+    _raise(overrides_problem(dynamics, DYNAMIC_FIELDS, nl + 1 - first, "link"))
+    _raise(overrides_problem(joints, JOINT_FIELDS, nj, "joint"))
+    links = tuple(default_link(j, wide=wide, overrides=dynamics, index=j - first)
+                  for j in range(first, nl + 1))
+    joint_rows = tuple(default_joint(j, wide=wide, overrides=joints)
+                       for j in range(1, nj + 1))
+    return links, joint_rows
+
+
+def _base_vectors(base: Mapping[str, Sequence[object]]) -> dict[str, tuple[Expr, ...]]:
+    """The base vectors given to :meth:`Robot.from_table` (``G``, ``Z``, ``W0``…), checked."""
+    unknown = set(base) - set(BASE_FIELDS)
+    if unknown:
+        raise RobotError(f"unknown base field(s): {', '.join(sorted(unknown))}")
+    return {key: _vector(value, 16 if key == "Z" else 3, key) for key, value in base.items()}
 
 
 def default_link(j: int, *, wide: bool = False,

@@ -409,3 +409,57 @@ def test_the_field_name_lists_are_not_retyped():
             retyped += [f"{relative}:{node.lineno} retypes {name}"
                         for name, fields in lists.items() if set(names) == fields]
     assert retyped == []
+
+
+# -- the checks, in their own module (symoro/robot_checks.py) ----------------------------------
+
+def test_the_public_names_of_robot_stay_where_they_were():
+    from symoro import robot as robot_module
+
+    assert robot_module.__all__ == [
+        "Structure", "Frame", "Link", "Joint", "Robot", "RobotError", "RobotWarning",
+        "GEOMETRIC_FIELDS", "STRUCTURE_FIELDS", "TRANSFORM_FIELDS", "DYNAMIC_FIELDS",
+        "INERTIA_FIELDS", "MOMENT_FIELDS", "INERTIAL_FIELDS", "DRIVE_FIELDS", "WRENCH_FIELDS",
+        "JOINT_FIELDS", "JOINT_STATE_FIELDS", "BASE_FIELDS", "BASE_MOTION_FIELDS",
+        "indexed_name", "symbol_name_problem", "parameter_places", "check_sizes",
+        "check_structure"]
+    assert all(hasattr(robot_module, name) for name in robot_module.__all__)
+    # the errors are still those of the description, in tracebacks and pickles alike
+    assert RobotError.__module__ == sm.RobotWarning.__module__ == "symoro.robot"
+
+
+def test_the_checks_import_nothing_of_symoro():
+    import ast
+    from pathlib import Path
+
+    from symoro import robot_checks
+
+    tree = ast.parse(Path(robot_checks.__file__).read_text(encoding="utf-8"))
+    imported = {alias.name for node in ast.walk(tree) if isinstance(node, ast.Import)
+                for alias in node.names}
+    imported |= {node.module or "" for node in ast.walk(tree)
+                 if isinstance(node, ast.ImportFrom)}
+    assert not {name for name in imported if name.split(".")[0] == "symoro"}
+
+
+def test_a_check_reports_and_the_description_raises():
+    from symoro.robot_checks import Problem, antecedent_problem, size_problem
+
+    assert size_problem(1, 1, 1) is None
+    assert antecedent_problem([0, 5]) == Problem(
+        "a(2) = 5 is not a frame: expected 0 (the base) to 2", "ant", 2)
+    with pytest.raises(RobotError, match=r"a\(2\) = 5 is not a frame") as info:
+        Robot.from_table("bad", ant=[0, 5], sigma=[0, 0])
+    assert (info.value.field, info.value.index) == ("ant", 2)
+
+
+@pytest.mark.parametrize("columns, message", [
+    ({"d": [0]}, r"d: expected 2 values \(one per frame\), got 1"),
+    ({"dynamics": {"m": [1, 1]}}, r"unknown link field 'm'"),
+    ({"joints": {"k": [0]}}, r"k: expected 2 values \(one per joint\), got 1"),
+    ({"H": [0, 0, 1]}, r"unknown base field\(s\): H"),
+    ({"Z": [1, 0, 0]}, r"Z: expected 16 values, got 3"),
+])
+def test_from_table_checks_its_columns_in_its_helpers(columns, message):
+    with pytest.raises(RobotError, match=message):
+        Robot.from_table("bad", sigma=[0, 1], **columns)
