@@ -215,40 +215,56 @@ class PlanarLoop:
     total: sympy.Expr
 
 
+@dataclasses.dataclass
+class _PlaneWalk:
+    """The state of :func:`planar_loop` going round the loop, one elementary transform at
+    a time: the current frame is ``Rz(phi)·Rx(quarter·π/2)`` in the loop's frame, ``height``
+    the distance travelled along the loop's axis, ``sides`` the translations in the plane."""
+
+    phi: sympy.Expr = sympy.Integer(0)
+    quarter: int = 0
+    height: sympy.Expr = sympy.Integer(0)
+    sides: list[tuple[sympy.Expr, sympy.Expr]] = dataclasses.field(default_factory=list)
+
+    def step(self, kind: str, value: sympy.Expr) -> bool:
+        """Take one transform (``Rz``, ``Rx``, ``Tx`` or ``Tz``); False if it leaves the plane."""
+        if kind == "Rz":
+            if self.quarter in (0, 2):
+                self.phi += value if self.quarter == 0 else -value
+            elif value != 0:
+                return False
+        elif kind == "Rx":
+            turns = _whole(value / (sympy.pi / 2))
+            if turns is None:
+                return False
+            self.quarter = (self.quarter + turns) % 4
+        elif kind == "Tx":
+            self.sides.append((value, self.phi))
+        else:  # Tz: out of the plane when z is the loop's axis, else in it
+            if self.quarter == 0:
+                self.height += value
+            elif self.quarter == 2:
+                self.height -= value
+            else:
+                self.sides.append((value, self.phi - sympy.pi / 2 if self.quarter == 1
+                                   else self.phi + sympy.pi / 2))
+        return True
+
+
 def planar_loop(robot: Robot, k: int, kb: int) -> PlanarLoop | None:
     """The polygon of the loop cut at joint k, or None if the loop is not planar.
 
     Planar: every revolute joint axis parallel to ``z_k``, every prismatic axis in the
     plane; the elementary rotations about x are multiples of π/2 (guide §2.6 remark 3).
     """
-    phi: sympy.Expr = sympy.Integer(0)
-    quarter = 0      # the current frame is Rz(phi)·Rx(quarter·π/2) in the loop's frame
-    height: sympy.Expr = sympy.Integer(0)
-    sides: list[tuple[sympy.Expr, sympy.Expr]] = []
+    walk = _PlaneWalk()
     for kind, value in _cycle_ops(robot, k, kb):
-        if kind == "Rz":
-            if quarter in (0, 2):
-                phi += value if quarter == 0 else -value
-            elif value != 0:
-                return None
-        elif kind == "Rx":
-            turns = _whole(value / (sympy.pi / 2))
-            if turns is None:
-                return None
-            quarter = (quarter + turns) % 4
-        elif kind == "Tx":
-            sides.append((value, phi))
-        else:  # Tz: out of the plane when z is the loop's axis, else in it
-            if quarter == 0:
-                height += value
-            elif quarter == 2:
-                height -= value
-            else:
-                sides.append((value, phi - sympy.pi / 2 if quarter == 1 else phi + sympy.pi / 2))
-    if quarter != 0 or sympy.expand(height) != 0:
+        if not walk.step(kind, value):
+            return None
+    if walk.quarter != 0 or sympy.expand(walk.height) != 0:
         return None
-    return PlanarLoop(tuple((sympy.expand(d), sympy.expand(a)) for d, a in sides if d != 0),
-                      sympy.expand(phi))
+    return PlanarLoop(tuple((sympy.expand(d), sympy.expand(a)) for d, a in walk.sides if d != 0),
+                      sympy.expand(walk.phi))
 
 
 #: Angles given as decimals (``1.57079632679``) count as multiples of π/2 within this.
@@ -340,6 +356,28 @@ def _triangle(es: EquationSystem, loop: PlanarLoop, sides: list[tuple[sympy.Expr
     x and y are the rotations after the first and the second unknown joint; the squared
     norm of ``e(y)V2`` gives ``X sin x + Y cos x = Z`` (Paul's type 2, guide table 2.1).
     """
+    groups, (qa, sa), (qb, sb) = _triangle_groups(sides, unknowns)
+    (qc,) = set(unknowns) - {qa, qb}
+    sc = sympy.diff(loop.total, qc)
+    x_part, y_part = sa * qa, sa * qa + sb * qb
+    full = frozenset(unknowns)
+    V1 = _side_sum(es, sides, groups[frozenset({qa})], x_part)
+    V2 = _side_sum(es, sides, groups[frozenset({qa, qb})], y_part)
+    V0 = _side_sum(es, sides, groups.get(frozenset(), []), sympy.Integer(0))
+    V0 += _side_sum(es, sides, groups.get(full, []), loop.total)
+    if any(len(key) not in (0, 1, 2, 3) for key in groups) or not V1.norm() or not V2.norm():
+        raise LoopError("degenerate planar loop")
+    x, y = _triangle_angles(es, V1, V2, V0, branch, tag)
+    rest = sympy.expand(loop.total - sa * qa - sb * qb - sc * qc)  # the known part
+    return {qa: sa * x, qb: sb * (y - x), qc: sc * (-rest - y)}
+
+
+def _triangle_groups(sides: list[tuple[sympy.Expr, sympy.Expr]], unknowns: list[sympy.Symbol],
+                     ) -> tuple[dict[frozenset, list[int]], tuple[sympy.Symbol, sympy.Expr],
+                                tuple[sympy.Symbol, sympy.Expr]]:
+    """The sides grouped by the unknown joints their angles depend on, and the first two
+    unknowns with their signs: ``qa`` alone turns the sides of V1, ``qa`` and ``qb`` those
+    of V2 (the third unknown turns the rest, V0, with the whole loop)."""
     coefficient = {q: [sympy.diff(a, q) for _, a in sides] for q in unknowns}
     groups: dict[frozenset, list[int]] = {}
     for n in range(len(sides)):
@@ -351,27 +389,26 @@ def _triangle(es: EquationSystem, loop: PlanarLoop, sides: list[tuple[sympy.Expr
         raise LoopError("the loop's unknown joints do not split it into a triangle")
     (qa,) = singles[0]
     (qb,) = doubles[0] - singles[0]
-    (qc,) = set(unknowns) - {qa, qb}
     sa = coefficient[qa][groups[singles[0]][0]]
     sb = coefficient[qb][groups[doubles[0]][0]]
-    sc = sympy.diff(loop.total, qc)
-    x_part, y_part = sa * qa, sa * qa + sb * qb
+    return groups, (qa, sa), (qb, sb)
 
-    def vector(indices: list[int], shift: sympy.Expr) -> sympy.Matrix:
-        total = sympy.zeros(2, 1)
-        for n in indices:
-            d, a = sides[n]
-            angle = sympy.expand(a - shift)
-            total += d * sympy.Matrix([es.cos(angle), es.sin(angle)])
-        return total
 
-    full = frozenset(unknowns)
-    V1 = vector(groups[singles[0]], x_part)
-    V2 = vector(groups[doubles[0]], y_part)
-    V0 = vector(groups.get(frozenset(), []), sympy.Integer(0))
-    V0 += vector(groups.get(full, []), loop.total)
-    if any(len(key) not in (0, 1, 2, 3) for key in groups) or not V1.norm() or not V2.norm():
-        raise LoopError("degenerate planar loop")
+def _side_sum(es: EquationSystem, sides: list[tuple[sympy.Expr, sympy.Expr]],
+              indices: list[int], shift: sympy.Expr) -> sympy.Matrix:
+    """The sum of the sides ``indices`` as a plane vector, their angles less ``shift``."""
+    total = sympy.zeros(2, 1)
+    for n in indices:
+        d, a = sides[n]
+        angle = sympy.expand(a - shift)
+        total += d * sympy.Matrix([es.cos(angle), es.sin(angle)])
+    return total
+
+
+def _triangle_angles(es: EquationSystem, V1: sympy.Matrix, V2: sympy.Matrix, V0: sympy.Matrix,
+                     branch: int, tag: str) -> tuple[sympy.Expr, sympy.Expr]:
+    """The angles x and y of ``e(x)V1 + e(y)V2 + V0 = 0``: x by Paul's type 2 (the sign
+    ``branch`` of its square root), then y by an ``atan2``, intermediate variables named."""
     name = lambda base: f"{base}L{tag}"  # noqa: E731 - short local namer
     A = sympy.Matrix([es.assign(name("AX"), V1[0]), es.assign(name("AY"), V1[1])])
     B = sympy.Matrix([es.assign(name("BX"), V2[0]), es.assign(name("BY"), V2[1])])
@@ -389,8 +426,7 @@ def _triangle(es: EquationSystem, loop: PlanarLoop, sides: list[tuple[sympy.Expr
                       es.assign(name("EY"), -(s_x * A[0] + c_x * A[1] + C[1]))])
     y = es.assign(name("YA"), sympy.atan2(B[0] * E[1] - B[1] * E[0],
                                           B[0] * E[0] + B[1] * E[1]))
-    rest = sympy.expand(loop.total - sa * qa - sb * qb - sc * qc)  # the known part
-    return {qa: sa * x, qb: sb * (y - x), qc: sc * (-rest - y)}
+    return x, y
 
 
 def _branches(robot: Robot, branch: int | Sequence[int]) -> list[int]:
@@ -451,26 +487,14 @@ def loop_solution(robot: Robot, branch: int | Sequence[int] = 1, *,
         progress = False
         for entry in list(pending):
             n, (k, kb) = entry
-            loop = planar_loop(robot, k, kb)
-            if loop is None:
-                raise LoopError(f"{robot.name}: the loop cut at joint {k} is not planar: no "
-                                "closed form here, use solve_loops (numeric)")
-            involved = set(loop.total.free_symbols)
-            for d, a in loop.sides:
-                involved |= d.free_symbols | a.free_symbols
-            unknown = sorted((q for q in involved if q in unknown_all and q not in solved),
-                             key=lambda q: unknown_all[q])
+            loop = _planar(robot, k, kb)
+            unknown = _unknowns(loop, unknown_all, solved)
             if not unknown:
                 pending.remove(entry)
                 continue
-            lengths = set().union(*(d.free_symbols for d, _ in loop.sides)) \
-                if loop.sides else set()
-            if len(unknown) != 3 or lengths & set(unknown):
-                continue
-            sides = _merge(loop.sides)
-            values = _parallelogram(loop, sides, unknown) if parallelogram else None
+            values = _closed_form(es, loop, unknown, branches[n], str(n + 1), parallelogram)
             if values is None:
-                values = _triangle(es, loop, sides, unknown, branches[n], str(n + 1))
+                continue
             for q in unknown:
                 solved[q] = es.output(q.name, values[q])
             pending.remove(entry)
@@ -480,9 +504,51 @@ def loop_solution(robot: Robot, branch: int | Sequence[int] = 1, *,
             raise LoopError(f"{robot.name}: no closed form for the loop(s) cut at joint(s) "
                             f"{loops} (a planar loop needs exactly three unknown revolute "
                             "joints once the others are known): use solve_loops (numeric)")
+    return _solution_model(robot, es, unknown_all, solved)
+
+
+def _solution_model(robot: Robot, es: EquationSystem, unknown_all: Mapping[sympy.Symbol, int],
+                    solved: Mapping[sympy.Symbol, sympy.Expr]) -> Model:
+    """The model of :func:`loop_solution`, once every loop is solved; LoopError if a passive
+    joint is on no loop."""
     order = [q for q in unknown_all if q in solved]
     missing = [q.name for q in unknown_all if q not in solved]
     if missing:
         raise LoopError(f"{robot.name}: the loops do not involve {', '.join(missing)}")
     return es.model("cgel", sympy.Matrix([solved[q] for q in order]), robot=robot,
                     title=f"Closed-form solution of the loops of {robot.name}").pruned()
+
+
+def _planar(robot: Robot, k: int, kb: int) -> PlanarLoop:
+    """The polygon of the loop cut at joint k; LoopError if it is not planar."""
+    loop = planar_loop(robot, k, kb)
+    if loop is None:
+        raise LoopError(f"{robot.name}: the loop cut at joint {k} is not planar: no "
+                        "closed form here, use solve_loops (numeric)")
+    return loop
+
+
+def _unknowns(loop: PlanarLoop, unknown_all: Mapping[sympy.Symbol, int],
+              solved: Mapping[sympy.Symbol, sympy.Expr]) -> list[sympy.Symbol]:
+    """The variables of the loop still unknown (passive, not yet solved), in joint order."""
+    involved = set(loop.total.free_symbols)
+    for d, a in loop.sides:
+        involved |= d.free_symbols | a.free_symbols
+    return sorted((q for q in involved if q in unknown_all and q not in solved),
+                  key=lambda q: unknown_all[q])
+
+
+def _closed_form(es: EquationSystem, loop: PlanarLoop, unknown: list[sympy.Symbol],
+                 branch: int, tag: str, parallelogram: bool,
+                 ) -> dict[sympy.Symbol, sympy.Expr] | None:
+    """The three unknowns of one planar loop (parallelogram or triangle), or None while the
+    loop cannot be solved yet (not three unknowns, or one in the length of a side)."""
+    lengths = set().union(*(d.free_symbols for d, _ in loop.sides)) \
+        if loop.sides else set()
+    if len(unknown) != 3 or lengths & set(unknown):
+        return None
+    sides = _merge(loop.sides)
+    values = _parallelogram(loop, sides, unknown) if parallelogram else None
+    if values is None:
+        values = _triangle(es, loop, sides, unknown, branch, tag)
+    return values
