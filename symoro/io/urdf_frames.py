@@ -1,0 +1,273 @@
+"""Placing the MDH frames on a URDF tree (guide §1.3–1.4).
+
+Each moving joint's axis is a line of the world at q = 0 (:func:`_axis_lines`, a prismatic
+axis moved to cut its antecedent's); frame by frame from the base, xj is laid along the
+common normal of zj and its first successor's axis and the constants γ, b, α, d, θ, r are
+read off (:func:`_place_frames`, guide §1.4, fig. 1.4); the welded links become fixed frames
+(:func:`_frame_placements`).  :func:`_geometry` turns the constants into the columns of the
+geometric table.  What :mod:`symoro.io.urdf_mdh` says of the frames is done here.
+
+Examples
+--------
+>>> import numpy as np
+>>> from symoro.io.urdf_frames import _normal_parameters
+>>> _normal_parameters(np.array([0.4, 0.0, 0.0]), np.array([0.0, -1.0, 0.0]), 1e-9)
+(0.0, 0.0, 1.5707963267948966, 0.4)
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any
+
+import numpy as np
+import sympy
+
+from symoro.core.frames import mdh_matrix
+from symoro.io.urdf import UrdfDocument
+from symoro.io.urdf_mapping import FIXED_FRAME_TOL, LinkPlacement, UrdfWarning
+from symoro.io.urdf_numbers import (
+    _E1,
+    _E3,
+    _frame_with_z,
+    _inverse,
+    _Numbers,
+    _snap_angle,
+    _snap_length,
+    _unit,
+)
+from symoro.io.urdf_tree import _Tree
+from symoro.robot import TRANSFORM_FIELDS, indexed_name
+
+__all__: list[str] = []
+
+
+def _feet(p: np.ndarray, w: np.ndarray) -> tuple[float, float, np.ndarray, float]:
+    """The common normal of the z axis and the line p + s·w (not parallel to z): the height
+    b of its foot on z, the parameter s of its foot on the line, its direction n = z × w
+    (unit) and the signed distance d along n.
+
+    Computed from the projections on the xy plane, which stay accurate when the lines are
+    almost parallel (the textbook formula loses its digits there).
+    """
+    cross2 = w[0] * w[0] + w[1] * w[1]
+    n = np.array([-w[1], w[0], 0.0]) / math.sqrt(cross2)
+    s = -(p[0] * w[0] + p[1] * w[1]) / cross2
+    return p[2] + s * w[2], s, n, float(p @ n)
+
+
+def _perpendicular(n: np.ndarray, tol: float) -> np.ndarray:
+    """±n (a unit vector normal to z), the sign making its angle from x within ±π/2
+    (+π/2 rather than −π/2)."""
+    if n[0] < -tol or (abs(n[0]) <= tol and n[1] < 0):
+        return -n
+    return n
+
+
+def _common_normal(p: np.ndarray, w: np.ndarray, tol: float
+                   ) -> tuple[np.ndarray, float, float, float]:
+    """From the z axis (through the origin) to the line p + s·w: the unit normal u, the
+    height b of its foot on z, the signed distance d along u, and s of its foot on the line.
+
+    Parallel lines: the normal at height b = 0.  Intersecting lines: u = ±z × w.  The x
+    axis is taken as u whenever u is along ±x (then d carries the sign), so that γ = 0.
+    """
+    if math.hypot(w[0], w[1]) > tol:
+        b, s, n, d = _feet(p, w)
+        u = n if d > tol else -n if d < -tol else _perpendicular(n, tol)
+    else:
+        b, s = 0.0, -(p[2] / w[2])
+        v = p - p[2] * _E3
+        u = _unit(v) if np.linalg.norm(v) > tol else _E1
+        n, d = u, float(v @ u)
+    if abs(u[1]) <= tol:
+        u = _E1  # along ±x: x itself, d taking the sign
+    return u, b, d * float(n @ u), s
+
+
+def _normal_parameters(p: np.ndarray, w: np.ndarray, tol: float
+                       ) -> tuple[float, float, float, float]:
+    """γ, b, α, d placing the common normal uj of z (the antecedent's axis) and zj."""
+    u, b, d, _ = _common_normal(p, w, tol)
+    gamma = math.atan2(u[1], u[0])
+    alpha = math.atan2(w @ np.cross(u, _E3), w[2])
+    return (_snap_angle(gamma, tol), _snap_length(b, tol), _snap_angle(alpha, tol),
+            _snap_length(d, tol))
+
+
+def _own_parameters(successor: tuple[np.ndarray, np.ndarray] | None, tol: float
+                    ) -> tuple[float, float]:
+    """θ, r placing xj and Oj on zj (the z axis here, uj the x axis) towards a successor's
+    axis (a line ``(point, direction)``), or with no offset when there is none."""
+    if successor is None:
+        return 0.0, 0.0
+    q, w = successor
+    u, r, _, _ = _common_normal(q, w, tol)
+    if math.hypot(w[0], w[1]) <= tol:
+        r = 0.0  # parallel axes: Oj stays at the foot of uj (rj = 0)
+    return _snap_angle(math.atan2(u[1], u[0]), tol), _snap_length(r, tol)
+
+
+def _in_frame(T: np.ndarray, line: tuple[np.ndarray, np.ndarray]
+              ) -> tuple[np.ndarray, np.ndarray]:
+    R, o = T[:3, :3], T[:3, 3]
+    return R.T @ (line[0] - o), R.T @ line[1]
+
+
+def _decompose(T: np.ndarray, tol: float) -> tuple[float, ...]:
+    """γ, b, α, d, θ, r of a fixed frame placed by T in its antecedent, near enough.
+
+    Angles and lengths are made exact within :data:`FIXED_FRAME_TOL` (the URDF link's offset keeps
+    its exact placement): the common normal of two almost parallel axes lies far away, and
+    URDF files often round π/2 to nine digits.
+    """
+    angle_tol = max(tol, FIXED_FRAME_TOL)
+    gamma, b, alpha, d = _normal_parameters(T[:3, 3], T[:3, 2], angle_tol)
+    N = _inverse(mdh_matrix(gamma, b, alpha, d, 0.0, 0.0)) @ T
+    theta = _snap_angle(math.atan2(N[1, 0], N[0, 0]), angle_tol)
+    return gamma, b, alpha, d, theta, _snap_length(N[2, 3], tol)
+
+
+def _axis_lines(tree: _Tree) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Each moving joint's axis in the world at q = 0, a prismatic one moved to cut its
+    antecedent's axis (its position along the normal is free: guide §1.3)."""
+    lines: list[tuple[np.ndarray, np.ndarray]] = []
+    for k, joint in enumerate(tree.moving):
+        T = tree.pose[joint.child]
+        point, direction = T[:3, 3].copy(), _unit(T[:3, :3] @ joint.axis)
+        if joint.type == "prismatic" and k > 0:
+            h = tree.ant[k] or 1
+            base = np.eye(4)
+            base[:3, :3] = _frame_with_z(lines[h - 1][1], _E1)
+            base[:3, 3] = lines[h - 1][0]
+            p, w = _in_frame(base, (point, direction))
+            if math.hypot(w[0], w[1]) > 1e-9:
+                point = base[:3, 3] + _feet(p, w)[0] * base[:3, 2]
+        lines.append((point, direction))
+    return lines
+
+
+def _check_reach(tree: _Tree, j: int, k: int, offset: float, near: np.ndarray,
+                 tol: float) -> None:
+    """Warn when the common normal of two almost parallel axes lies far from them."""
+    reach = 100.0 * (float(np.linalg.norm(near)) + 1e-3)
+    if abs(offset) > reach:
+        names = [tree.moving[i - 1].name for i in (j, k)]
+        warnings.warn(
+            f"{tree.document.file}: the axes of joints '{names[0]}' and '{names[1]}' are "
+            f"almost parallel: their common normal lies {abs(offset):.3g} m away (exact, but "
+            f"a large constant); a larger tol (now {tol:g}) makes them parallel",
+            UrdfWarning, stacklevel=4)
+
+
+def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: float
+                  ) -> tuple[list[np.ndarray], list[tuple[float, ...]]]:
+    """World placements W[0..n] at q = 0 and the constants (γ, b, α, d, θ, r) of frames
+    1..n, frame by frame from the base (guide §1.4)."""
+    n = len(tree.moving)
+    first_child: dict[int, int] = {}
+    for j in range(n, 0, -1):
+        first_child[tree.ant[j - 1]] = j
+    W = [np.eye(4)] * (n + 1)
+    params: list[tuple[float, ...]] = []
+
+    def own(j: int, N: np.ndarray) -> tuple[float, float]:
+        k = first_child.get(j)
+        if k is None:
+            return _own_parameters(None, tol)
+        successor = _in_frame(N, lines[k - 1])
+        theta, r = _own_parameters(successor, tol)
+        _check_reach(tree, j, k, r, successor[0], tol)
+        return theta, r
+
+    # frame 1: on its axis through the URDF joint origin, x from the world's x
+    N = np.eye(4)
+    N[:3, :3] = _frame_with_z(lines[0][1], _E1)
+    N[:3, 3] = lines[0][0]
+    W[0] = W[1] = N @ mdh_matrix(0, 0, 0, 0, *own(1, N))
+    params.append((0.0,) * 6)
+    for j in range(2, n + 1):
+        h = tree.ant[j - 1]
+        P = W[h]
+        p, w = _in_frame(P, lines[j - 1])
+        gamma, b, alpha, d = _normal_parameters(p, w, tol)
+        _check_reach(tree, h or 1, j, b, p, tol)
+        N = P @ mdh_matrix(gamma, b, alpha, d, 0, 0)
+        theta, r = own(j, N)
+        W[j] = N @ mdh_matrix(0, 0, 0, 0, theta, r)
+        params.append((gamma, b, alpha, d, theta, r))
+    return W, params
+
+
+def _link_placements(tree: _Tree, W: list[np.ndarray],
+                     frames: list[tuple[int, int, tuple[float, ...]]], merge_fixed: bool,
+                     tol: float) -> dict[str, LinkPlacement]:
+    """Each URDF link's MDH frame and placement there, in the file's order of the links.
+
+    The welded links not on the base become fixed frames (σ = 2) appended to ``W`` and
+    ``frames`` by body, then in the file's order, or, with ``merge_fixed``, are placed in
+    their body's frame.
+    """
+    placements = {tree.root: LinkPlacement(0, _inverse(W[0]))}
+    for j, joint in enumerate(tree.moving, start=1):
+        placements[joint.child] = LinkPlacement(j, _inverse(W[j]) @ tree.pose[joint.child])
+    for name, body in tree.body.items():
+        if body == 0 and name not in placements:  # welded to the base
+            placements[name] = LinkPlacement(0, _inverse(W[0]) @ tree.pose[name])
+    for name in tree.fixed:  # by body, then in the file's order
+        body = tree.body[name]
+        offset = _inverse(W[body]) @ tree.pose[name]
+        if merge_fixed:
+            placements[name] = LinkPlacement(body, offset)
+            continue
+        constants = _decompose(offset, tol)
+        W.append(W[body] @ mdh_matrix(*constants))
+        frames.append((body, 2, constants))
+        placements[name] = LinkPlacement(len(frames), _inverse(W[-1]) @ tree.pose[name])
+    return {name: placements[name] for name in tree.document.links}
+
+
+def _check_right_angles(document: UrdfDocument, frames: list[tuple[int, int, tuple[float, ...]]],
+                        tol: float) -> None:
+    """Warn of angles close to a right angle but beyond ``tol`` (a URDF writing π/2 as
+    1.5708, say): left as they are, they keep every cosine and sine in the models."""
+    near = []
+    for j, (_, _, constants) in enumerate(frames, start=1):
+        for key, angle in zip(("gamma", "alpha", "theta"), constants[0:5:2], strict=True):
+            off = abs(math.remainder(angle, math.pi / 2))
+            if tol < off <= 1e-4:
+                near.append((off, j, key))
+    if near:
+        off, j, key = max(near)
+        warnings.warn(
+            f"{document.file}: {len(near)} angle(s) lie within 1e-4 rad of a multiple of "
+            f"pi/2 but beyond tol = {tol:g} (the farthest: {key} of frame {j}, {off:.2g} rad "
+            f"away); they stay as they are and keep their cosines and sines in the models. "
+            f"tol={10 ** math.ceil(math.log10(off)):g} would make them exact",
+            UrdfWarning, stacklevel=3)
+
+
+def _geometry(tree: _Tree, frames: list[tuple[int, int, tuple[float, ...]]],
+              numbers: _Numbers) -> dict[str, list[Any]]:
+    """The geometric columns from (antecedent, σ, constants) of each frame."""
+    # Any: ant and sigma hold ints, the other columns expressions
+    columns: dict[str, list[Any]] = {k: [] for k in ("ant", "sigma",
+                                                                  *TRANSFORM_FIELDS)}
+    for j, (ant, sigma, (gamma, b, alpha, d, theta, r)) in enumerate(frames, start=1):
+        # an offset is not named like the joint variable (th…, r…): OTj, ORj
+        theta_value = numbers.angle("OT" if sigma == 0 else "TH", j, theta)
+        r_value = numbers.named("OR" if sigma == 1 else "RL", j, r)
+        if sigma == 0:
+            theta_value += sympy.Symbol(indexed_name("th", j, wide=numbers.wide), real=True)
+        elif sigma == 1:
+            r_value += sympy.Symbol(indexed_name("r", j, wide=numbers.wide), real=True)
+        columns["ant"].append(ant)
+        columns["sigma"].append(sigma)
+        columns["gamma"].append(numbers.angle("GA", j, gamma))
+        columns["b"].append(numbers.named("B", j, b))
+        columns["alpha"].append(numbers.angle("AL", j, alpha))
+        columns["d"].append(numbers.named("D", j, d))
+        columns["theta"].append(theta_value)
+        columns["r"].append(r_value)
+    return columns

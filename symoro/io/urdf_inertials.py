@@ -1,0 +1,112 @@
+"""The dynamic parameters of a URDF robot: ``<inertial>`` and ``<dynamics>`` in MDH frames.
+
+Each URDF link's inertial parameters are moved from its ``<inertial>`` frame to the MDH frame
+it is fixed to and summed over the links of a frame (guide §3.5.1: the tensor about Oj,
+``jJj = R I_c Rᵀ + M (|c|² I₃ − c cᵀ)``, and ``jMSj = M c``); damping and friction are FV and
+FS, ``symoro:armature`` IA; gravity, along −z of the world, is given in frame 0 (guide §3.2).
+
+Examples
+--------
+>>> import numpy as np
+>>> from symoro.io.urdf import UrdfInertial
+>>> from symoro.io.urdf_inertials import _about_origin
+>>> T = np.eye(4)
+>>> T[:3, 3] = [0.0, 0.0, 0.5]
+>>> m, ms, J = _about_origin(UrdfInertial(2.0, T, np.zeros((3, 3))), np.eye(4))
+>>> m, ms.tolist(), float(J[0, 0])
+(2.0, [0.0, 0.0, 1.0], 0.5)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy
+
+from symoro.core.parallel_axis import inertia_about_origin
+from symoro.io.urdf import UrdfInertial
+from symoro.io.urdf_mapping import LinkPlacement
+from symoro.io.urdf_numbers import _clean, _Numbers, _on_grid, _snap_length
+from symoro.io.urdf_tree import _Tree
+from symoro.robot import DRIVE_FIELDS, DYNAMIC_FIELDS, INERTIA_FIELDS, MOMENT_FIELDS, WRENCH_FIELDS
+
+__all__: list[str] = []
+
+
+#: (field, row, column) of the inertia tensor's upper triangle (:attr:`Link.inertia`).
+_INERTIA_KEYS = tuple((key, row, col) for key, (row, col) in zip(
+    INERTIA_FIELDS, ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)), strict=True))
+
+
+def _about_origin(inertial: UrdfInertial, offset: np.ndarray
+                  ) -> tuple[float, np.ndarray, np.ndarray]:
+    """Mass, first moment and inertia tensor about the frame origin of a URDF inertial
+    placed in an MDH frame by ``offset`` (the link frame in the MDH frame)."""
+    T = offset @ inertial.origin
+    R, c, m = T[:3, :3], T[:3, 3], inertial.mass
+    return m, m * c, inertia_about_origin(m, c, inertial.inertia, R)
+
+
+def _frame_inertials(tree: _Tree, nf: int, placements: dict[str, LinkPlacement]
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mass, first moment and inertia about Oj of frames 0..nf, summed over their links."""
+    mass = np.zeros(nf + 1)
+    moment = np.zeros((nf + 1, 3))
+    inertia = np.zeros((nf + 1, 3, 3))
+    for name, link in tree.document.links.items():
+        placement = placements[name]
+        if link.inertial is None or placement.frame == 0:
+            continue  # the base: a fixed base needs no inertia
+        m, ms, J = _about_origin(link.inertial, placement.offset)
+        mass[placement.frame] += m
+        moment[placement.frame] += ms
+        inertia[placement.frame] += J
+    return mass, moment, inertia
+
+
+def _inertia_values(J: np.ndarray, m: float, tol: float) -> list[float]:
+    """XX … ZZ of a frame: zero below ``m tol²`` (the mass at a distance tol: round-off of
+    the frame's placement), products zero below ``tol`` times the moments."""
+    scale = max(abs(J[0, 0]), abs(J[1, 1]), abs(J[2, 2]))
+    scale = 0.0 if scale <= m * tol * tol else scale
+    values = []
+    for _, row, col in _INERTIA_KEYS:
+        value = J[row, col]
+        small = scale == 0 or (row != col and abs(value) <= tol * scale)
+        values.append(0.0 if small else _on_grid(value, scale))
+    return values
+
+
+def _moment_values(ms: np.ndarray, m: float, tol: float) -> list[float]:
+    """MX, MY, MZ of a frame: zero below ``tol`` times the mass."""
+    first = float(np.abs(ms).max())
+    return [0.0 if m == 0 or abs(value) <= tol * m else _on_grid(value, first)
+            for value in ms]
+
+
+def _dynamics(tree: _Tree, nf: int, placements: dict[str, LinkPlacement], tol: float,
+              numbers: _Numbers) -> dict[str, list[sympy.Expr]]:
+    """The dynamic columns XX … CZ of frames 1..nf (the inertials summed in each frame)."""
+    mass, moment, inertia = _frame_inertials(tree, nf, placements)
+    columns: dict[str, list[sympy.Expr]] = {key: [] for key in DYNAMIC_FIELDS}
+    joints = {j: joint for j, joint in enumerate(tree.moving, start=1)}
+    for j in range(1, nf + 1):
+        m = mass[j]
+        for (key, _, _), value in zip(_INERTIA_KEYS, _inertia_values(inertia[j], m, tol),
+                                      strict=True):
+            columns[key].append(numbers.named(key, j, value))
+        for key, value in zip(MOMENT_FIELDS, _moment_values(moment[j], m, tol), strict=True):
+            columns[key].append(numbers.named(key, j, value))
+        columns["M"].append(numbers.named("M", j, _clean(m)))
+        joint = joints.get(j)
+        drive = (joint.armature, joint.friction, joint.damping) if joint else (0.0,) * 3
+        for key, value in zip(DRIVE_FIELDS, drive, strict=True):  # IA, FS, FV
+            columns[key].append(numbers.named(key, j, _clean(value)))
+        for key in WRENCH_FIELDS:
+            columns[key].append(sympy.Integer(0))
+    return columns
+
+
+def _gravity(W0: np.ndarray, g: float, tol: float, numbers: _Numbers) -> list[sympy.Expr]:
+    G = W0[:3, :3].T @ np.array([0.0, 0.0, -g])
+    return [numbers.named("G", k, _snap_length(v, tol * max(g, 1.0)))
+            for k, v in enumerate(G, start=1)]

@@ -1,0 +1,201 @@
+"""Writing a robot as a URDF: one link per MDH frame, its joint placed at q = 0.
+
+The writer inverts :func:`symoro.io.urdf_mdh.read_urdf` on the robots it can: a fixed-base
+tree (guide §1.4) without flexible joints.  Joint j is placed by ``mdh_matrix`` of frame j's
+constants at q = 0 (guide eq. 1.2 and §1.4, eq. 1.3) with its axis along z, so the URDF joint
+positions are the MDH joint variables; link j's ``<inertial>`` is at its centre of mass with
+the inertia about it (guide §3.5.1); the placement Z of frame 0 is a fixed joint from a world
+link, turned so that gravity points along −z.
+
+Examples
+--------
+>>> import symoro as sm
+>>> from symoro.io.urdf_write import urdf_document
+>>> document = urdf_document(sm.robots.load("rx90"), sm.robots.values("rx90"))
+>>> list(document.joints)[:3], document.joints["joint2"].type
+(['joint1', 'joint2', 'joint3'], 'continuous')
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Mapping
+
+import numpy as np
+import sympy
+
+from symoro.core.frames import mdh_matrix
+from symoro.core.parallel_axis import inertia_about_com
+from symoro.io.urdf import UrdfDocument, UrdfInertial, UrdfJoint, UrdfLimit, UrdfLink, format_urdf
+from symoro.io.urdf_mapping import JointLimit
+from symoro.io.urdf_numbers import _E1, _E3, _frame_with_z, _inverse
+from symoro.robot import MOMENT_FIELDS, TRANSFORM_FIELDS, Robot
+
+__all__ = ["urdf_document", "save_urdf"]
+
+
+def _number(value: sympy.Expr, where: str) -> float:
+    if value.free_symbols:
+        names = ", ".join(sorted(s.name for s in value.free_symbols))
+        raise ValueError(f"{where}: needs a numeric value for {names} (pass values=...)")
+    return float(value)
+
+
+def _check_writable(robot: Robot) -> None:
+    if robot.n_loops:
+        raise ValueError(f"{robot.name}: URDF describes trees only; this robot has "
+                         f"{robot.n_loops} closed loop(s)")
+    if robot.has_moving_base:
+        raise ValueError(f"{robot.name}: a floating or mobile base has no URDF form here")
+    flexible = [joint.j for joint in robot.joints if joint.eta]
+    if flexible:
+        raise ValueError(f"{robot.name}: URDF has no flexible joints (eta = 1 at joint(s) "
+                         f"{', '.join(map(str, flexible))})")
+
+
+def _world_placement(robot: Robot) -> np.ndarray:
+    """``Z``, turned when needed so that gravity is along −z of the URDF's world."""
+    Z = np.array([_number(v, "Z") for v in robot.Z]).reshape(4, 4)
+    G = Z[:3, :3] @ np.array([_number(g, "G") for g in robot.G])
+    norm = float(np.linalg.norm(G))
+    if norm == 0 or np.allclose(G / norm, -_E3, atol=1e-12):
+        return Z
+    B = np.eye(4)
+    B[:3, :3] = _frame_with_z(-G / norm, _E1)
+    turned: np.ndarray = _inverse(B) @ Z
+    return turned
+
+
+def _link_inertial(robot: Robot, j: int) -> UrdfInertial | None:
+    link = robot.link(j)
+    m = _number(link.M, f"M, link {j}")
+    ms = np.array([_number(getattr(link, k), f"{k}, link {j}") for k in MOMENT_FIELDS])
+    J = np.array([[_number(x, f"inertia, link {j}") for x in row]
+                  for row in link.inertia.tolist()])
+    if m == 0 and np.any(ms):
+        raise ValueError(f"{robot.name}, link {j}: a first moment without mass")
+    if m == 0 and not np.any(J):
+        return None
+    c = ms / m if m else np.zeros(3)
+    T = np.eye(4)
+    T[:3, 3] = c
+    return UrdfInertial(mass=m, origin=T, inertia=inertia_about_com(m, c, J))
+
+
+def _joint_limit(kind: str, given: JointLimit | None) -> tuple[str, UrdfLimit | None]:
+    """The URDF type and ``<limit>`` of a moving or fixed joint: a revolute joint without
+    position limits is continuous; a prismatic one needs a limit, zero bounds if none."""
+    limit = None
+    if given is not None:
+        limit = UrdfLimit(given.lower, given.upper, given.effort, given.velocity)
+    if kind == "revolute" and (limit is None or limit.lower is None):
+        kind = "continuous"
+    if kind == "prismatic" and limit is None:
+        limit = UrdfLimit(effort=0.0, velocity=0.0)
+    return kind, limit
+
+
+def _constants_at_zero(robot: Robot, j: int) -> list[float]:
+    """γ, b, α, d, θ, r of frame j at q = 0, as numbers."""
+    frame = robot.frame(j)
+    at_zero = {frame.q: sympy.Integer(0)} if frame.q is not None else {}
+    return [_number(getattr(frame, key).xreplace(at_zero), f"{key}, frame {j}")
+            for key in TRANSFORM_FIELDS]
+
+
+def _frame_joint(robot: Robot, j: int, names: Mapping[int, str], name: str,
+                 constants: list[float], given: JointLimit | None) -> UrdfJoint:
+    """URDF joint j, from its antecedent's link to link j, placed at q = 0 by
+    ``constants``."""
+    frame = robot.frame(j)
+    link = robot.link(j)
+    kind, limit = _joint_limit(("revolute", "prismatic", "fixed")[frame.sigma], given)
+    return UrdfJoint(
+        name, kind, names[frame.ant], names[j], mdh_matrix(*constants), _E3.copy(),
+        limit=limit, damping=_number(link.FV, f"FV, link {j}"),
+        friction=_number(link.FS, f"FS, link {j}"),
+        armature=_number(link.IA, f"IA, link {j}"))
+
+
+def urdf_document(robot: Robot, values: Mapping[str, float] | None = None, *,
+                  limits: Mapping[int, JointLimit] | None = None,
+                  link_names: Mapping[int, str] | None = None,
+                  joint_names: Mapping[int, str] | None = None) -> UrdfDocument:
+    """The URDF document of a robot (see :func:`save_urdf`).
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> document = urdf_document(sm.robots.load("rx90"), sm.robots.values("rx90"),
+    ...                          link_names={0: "floor"})
+    >>> list(document.links)[:3], document.joints["joint1"].parent
+    (['floor', 'link1', 'link2'], 'floor')
+    """
+    _check_writable(robot)
+    if values:
+        state = {s.name for s in robot.state_symbols()}
+        robot = robot.subs({k: v for k, v in values.items() if k not in state})
+    link_names = dict(link_names or {})
+    joint_names = dict(joint_names or {})
+    names = {j: link_names.get(j, f"link{j}") for j in range(robot.nf + 1)}
+    links = {names[0]: UrdfLink(names[0])}
+    joints: dict[str, UrdfJoint] = {}
+    world = _world_placement(robot)
+    if not np.array_equal(world, np.eye(4)):
+        root = "world" if "world" not in names.values() else "world_root"
+        links = {root: UrdfLink(root), **links}
+        joints[f"{names[0]}_placement"] = UrdfJoint(f"{names[0]}_placement", "fixed", root,
+                                                    names[0], world, _E3)
+    for frame in robot.frames:
+        j = frame.j
+        constants = _constants_at_zero(robot, j)  # before the inertial: the same first error
+        links[names[j]] = UrdfLink(names[j], inertial=_link_inertial(robot, j))
+        name = joint_names.get(j, f"joint{j}")
+        joints[name] = _frame_joint(robot, j, names, name, constants,
+                                    limits.get(j) if limits else None)
+    return UrdfDocument(name=robot.name, links=links, joints=joints)
+
+
+def save_urdf(robot: Robot, values: Mapping[str, float] | None = None,
+              path: str | os.PathLike[str] | None = None, *,
+              limits: Mapping[int, JointLimit] | None = None,
+              link_names: Mapping[int, str] | None = None,
+              joint_names: Mapping[int, str] | None = None) -> str:
+    """Write a robot as a URDF: one link per MDH frame, its joint placed at q = 0.
+
+    Link j's frame is MDH frame j (``link0`` the base), joint j's axis is its z axis, so the
+    URDF joint positions are the MDH joint variables.  Link j's ``<inertial>`` is at its
+    centre of mass (``MS/M``) with the inertia about it; FV and FS are the joint's damping
+    and friction, IA symoro's ``symoro:armature`` attribute (other readers ignore it).  The
+    placement Z of frame 0 is a fixed joint from a ``world`` link, turned if needed so that
+    G points along −z of the world (URDF has no gravity of its own).
+
+    Parameters
+    ----------
+    robot : Robot
+        A fixed-base tree (no closed loop, no flexible joint).
+    values : mapping, optional
+        Numbers for the symbolic parameters.
+    path : path, optional
+        Where to write; the text is returned in any case.
+    limits : mapping, optional
+        Frame -> :class:`JointLimit` (e.g. :attr:`UrdfMapping.limits`); a revolute joint
+        without position limits is written ``continuous``.
+    link_names, joint_names : mapping, optional
+        Names by frame instead of ``link{j}``, ``joint{j}``.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> text = save_urdf(sm.robots.load("rx90"), sm.robots.values("rx90"))
+    >>> robot = sm.load_urdf(text)
+    >>> robot.nl, [f.d for f in robot.frames][2]
+    (6, 0.450000000000000)
+    """
+    text = format_urdf(urdf_document(robot, values, limits=limits, link_names=link_names,
+                                     joint_names=joint_names),
+                       comment=f"{robot.name}: written by symoro from its MDH description")
+    if path is not None:
+        with open(path, "w", encoding="utf-8") as handle:
+            handle.write(text)
+    return text
