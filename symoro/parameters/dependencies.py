@@ -56,6 +56,13 @@ def canonical(expr: sympy.Expr, angles: Iterable[sympy.Symbol],
     return PolynomialForms((), angles, variables).canonical(expr)
 
 
+def _is_constant_factor(e: sympy.Expr, moving: set[sympy.Symbol]) -> bool:
+    """A factor free of the moving symbols that is not a sum, a product or a positive power:
+    it becomes a generator of the ring."""
+    return not (e.free_symbols & moving) and not e.is_Add and not e.is_Mul \
+        and not (e.is_Pow and e.exp.is_Integer and e.exp > 0)
+
+
 class PolynomialForms:
     """Canonical forms of the variables of a customised model, computed once each.
 
@@ -86,6 +93,24 @@ class PolynomialForms:
     # -- the ring -------------------------------------------------------------------------
     def _prepare(self, exprs: Iterable[sympy.Expr]) -> None:
         """Collect the constants that become generators, then build the ring."""
+        constants, floats = self._collect_constants(exprs)
+        self._cs = {a: (sympy.Dummy(f"S{a.name}"), sympy.Dummy(f"C{a.name}"))
+                    for a in self.angles}
+        gens = [g for a in self.angles for g in self._cs[a]] + list(self.variables) \
+            + [self._constants[c] for c in constants]
+        self._ring, *generators = ring(gens or [sympy.Dummy("unused")],
+                                       RR if floats else QQ)
+        self._gen = dict(zip(gens, generators, strict=False))
+        self._relations = [self._gen[s] ** 2 + self._gen[c] ** 2 - 1
+                           for s, c in self._cs.values()]
+        self._trig = len(self.angles) * 2
+        self._free = len(self.angles) * 2 + len(self.variables)
+        self._inverse_constants = {v: k for k, v in self._constants.items()}
+        self._all_gens = gens
+
+    def _collect_constants(self, exprs: Iterable[sympy.Expr]) -> tuple[list[sympy.Expr], bool]:
+        """The new constant factors of ``exprs`` (and of the definitions and substitutions),
+        each given a generator ``Kn``, and whether a float appears among them."""
         constants: list[sympy.Expr] = []
         seen: set[sympy.Expr] = set()
         floats = False
@@ -101,8 +126,7 @@ class PolynomialForms:
                 floats = True
             if e.is_Rational or e.is_Float:
                 continue
-            if not (e.free_symbols & moving) and not e.is_Add and not e.is_Mul \
-                    and not (e.is_Pow and e.exp.is_Integer and e.exp > 0):
+            if _is_constant_factor(e, moving):
                 if e not in self._constants:
                     constants.append(e)
                     self._constants[e] = sympy.Dummy(f"K{len(self._constants)}")
@@ -111,19 +135,7 @@ class PolynomialForms:
                 todo.append(sympy.expand_trig(e.xreplace(self.substitutions)))
                 continue
             todo.extend(e.args)
-        self._cs = {a: (sympy.Dummy(f"S{a.name}"), sympy.Dummy(f"C{a.name}"))
-                    for a in self.angles}
-        gens = [g for a in self.angles for g in self._cs[a]] + list(self.variables) \
-            + [self._constants[c] for c in constants]
-        self._ring, *generators = ring(gens or [sympy.Dummy("unused")],
-                                       RR if floats else QQ)
-        self._gen = dict(zip(gens, generators, strict=False))
-        self._relations = [self._gen[s] ** 2 + self._gen[c] ** 2 - 1
-                           for s, c in self._cs.values()]
-        self._trig = len(self.angles) * 2
-        self._free = len(self.angles) * 2 + len(self.variables)
-        self._inverse_constants = {v: k for k, v in self._constants.items()}
-        self._all_gens = gens
+        return constants, floats
 
     def _reduce(self, p: Any) -> Any:
         return p.rem(self._relations) if self._relations else p
