@@ -368,6 +368,8 @@ class _Parser:
 
     def operand(self, token: _Token) -> bool:
         """Handle a token where an operand must start; return True once one is complete."""
+        # complexity: the grammar's dispatch on the token that starts an operand, one branch
+        # per kind of token, read top to bottom as the grammar is; split, it would scatter.
         if token.kind == "number":
             assert token.value is not None
             self.values.append(token.value)
@@ -502,6 +504,8 @@ def _valid_name(name: str) -> bool:
 
 def _unwritable(expr: sympy.Basic) -> str | None:
     """Describe the first part of `expr` that the grammar cannot express, or return None."""
+    # complexity: one walk over the tree with a branch per kind of node, like the printer's
+    # dispatch; the cases are short and read best side by side.
     stack = [expr]
     seen: set[int] = set()
     while stack:

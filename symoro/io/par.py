@@ -542,20 +542,29 @@ class _Reader:
         what = "NL + 1: links 0..NL" if self.first_link == 0 else "NL"
         dynamics = self.columns(_LINK_KEYS, n_links, what,
                                 lambda i: f"link {i + self.first_link}")
+        joints = self.joint_columns(nj)
+        base = self.base_columns()
+        return Robot.from_table(
+            name, ant=ant, sigma=sigma, mu=mu, gamma=gamma, b=b, alpha=alpha, d=d,
+            theta=theta, r=r, nl=nl, nj=nj, structure=structure, dynamics=dynamics or None,
+            joints=joints or None, is_floating=is_floating, is_mobile=is_mobile, **base)
+
+    def joint_columns(self, nj: int) -> dict[str, Sequence[object]]:
+        """The joint columns the file gives (``eta`` holds integers)."""
         joints: dict[str, Sequence[object]] = dict(
             self.columns([k for k in _JOINT_KEYS if k != "eta"], nj, "NJ",
                          lambda i: f"joint {i + 1}"))
         eta = self.int_column("eta", nj, "NJ", lambda i: f"joint {i + 1}")
         if eta is not None:
             joints["eta"] = eta
-        base = {key: values for key in BASE_FIELDS
+        return joints
+
+    def base_columns(self) -> dict[str, list[sympy.Expr]]:
+        """Z (row-major 4×4), w0, v0, G… that the file gives."""
+        return {key: values for key in BASE_FIELDS
                 if (values := self.column(key, 16 if key == "Z" else 3,
                                           "row-major 4x4" if key == "Z" else "x, y, z",
                                           lambda i: f"component {i + 1}")) is not None}
-        return Robot.from_table(
-            name, ant=ant, sigma=sigma, mu=mu, gamma=gamma, b=b, alpha=alpha, d=d,
-            theta=theta, r=r, nl=nl, nj=nj, structure=structure, dynamics=dynamics or None,
-            joints=joints or None, is_floating=is_floating, is_mobile=is_mobile, **base)
 
     def columns(self, keys: Sequence[str], size: int, what: str,
                 label: Callable[[int], str]) -> dict[str, list[sympy.Expr]]:

@@ -491,6 +491,22 @@ class _Reader:
             raise self.error(f"unknown joint type {kind!r} (expected "
                              f"{', '.join(JOINT_TYPES[:-1])} or {JOINT_TYPES[-1]})"
                              if kind else "attribute 'type' is missing", element)
+        links = self.joint_links(element)
+        axis, norm = self.joint_axis(element, kind)
+        limit = self.joint_limit(element)
+        mimic = self.child(element, "mimic")
+        if mimic is not None and not mimic.get("joint"):
+            raise self.error("<mimic> without joint", mimic, element)
+        damping, friction, armature = self.joint_dynamics(element)
+        return UrdfJoint(name=name, type=kind, parent=links[0], child=links[1],
+                         origin=self.origin(element, element),
+                         axis=axis / norm if norm else axis, limit=limit,
+                         mimic=mimic.get("joint") if mimic is not None else None,
+                         damping=damping, friction=friction, armature=armature,
+                         line=self.lines.get(element))
+
+    def joint_links(self, element: ET.Element) -> list[str]:
+        """The parent and child links of a ``<joint>``."""
         links = []
         for tag in ("parent", "child"):
             item = self.child(element, tag, required=True)
@@ -499,6 +515,10 @@ class _Reader:
             if not link:
                 raise self.error(f"<{tag}> without link", item, element)
             links.append(link)
+        return links
+
+    def joint_axis(self, element: ET.Element, kind: str) -> tuple[np.ndarray, float]:
+        """The ``<axis>`` of a joint (x by default) and its length, not zero if it moves."""
         axis_element = self.child(element, "axis")
         axis = np.array(self.numbers(axis_element, "xyz", 3, element, (1.0, 0.0, 0.0))
                         if axis_element is not None else (1.0, 0.0, 0.0))
@@ -506,28 +526,26 @@ class _Reader:
         if kind != "fixed" and norm < 1e-9:
             raise self.error(f"the axis {tuple(float(a) for a in axis)} has zero length",
                              axis_element if axis_element is not None else element, element)
-        limit = None
+        return axis, norm
+
+    def joint_limit(self, element: ET.Element) -> UrdfLimit | None:
+        """The ``<limit>`` of a joint, its missing bounds None."""
         limit_element = self.child(element, "limit")
-        if limit_element is not None:
-            values = {key: (self.number(limit_element, key, element)
-                            if limit_element.get(key) is not None else None)
-                      for key in ("lower", "upper", "effort", "velocity")}
-            limit = UrdfLimit(**values)
-        mimic = self.child(element, "mimic")
-        if mimic is not None and not mimic.get("joint"):
-            raise self.error("<mimic> without joint", mimic, element)
+        if limit_element is None:
+            return None
+        values = {key: (self.number(limit_element, key, element)
+                        if limit_element.get(key) is not None else None)
+                  for key in ("lower", "upper", "effort", "velocity")}
+        return UrdfLimit(**values)
+
+    def joint_dynamics(self, element: ET.Element) -> tuple[float, float, float]:
+        """Damping, friction and ``symoro:armature`` of a joint's ``<dynamics>`` (0 if none)."""
         dynamics = self.child(element, "dynamics")
-        damping = friction = armature = 0.0
-        if dynamics is not None:
-            damping = self.number(dynamics, "damping", element, 0.0)
-            friction = self.number(dynamics, "friction", element, 0.0)
-            armature = self.number(dynamics, f"{{{SYMORO_NAMESPACE}}}armature", element, 0.0)
-        return UrdfJoint(name=name, type=kind, parent=links[0], child=links[1],
-                         origin=self.origin(element, element),
-                         axis=axis / norm if norm else axis, limit=limit,
-                         mimic=mimic.get("joint") if mimic is not None else None,
-                         damping=damping, friction=friction, armature=armature,
-                         line=self.lines.get(element))
+        if dynamics is None:
+            return 0.0, 0.0, 0.0
+        return (self.number(dynamics, "damping", element, 0.0),
+                self.number(dynamics, "friction", element, 0.0),
+                self.number(dynamics, f"{{{SYMORO_NAMESPACE}}}armature", element, 0.0))
 
     def document(self, directory: str | None, text: str) -> UrdfDocument:
         root = self.root
@@ -605,6 +623,22 @@ def resolve_mesh(filename: str, document: UrdfDocument,
 
     base = Path(document.directory) if document.directory else None
     packages = {name: Path(path) for name, path in (package_dirs or {}).items()}
+    path, roots = _mesh_path(filename, base, packages, refuse)
+    path = path.resolve()
+    if not any(path.is_relative_to(root) for root in roots):
+        raise refuse("outside the robot's folders (pass its folder in package_dirs)")
+    if path.suffix.lower() not in MESH_TYPES:
+        raise refuse(f"not a mesh symoro draws ({', '.join(MESH_TYPES)})")
+    if not path.is_file():
+        raise refuse(f"no such file {path}")
+    if path.stat().st_size > MAX_MESH_BYTES:
+        raise refuse(f"larger than {MAX_MESH_BYTES} bytes")
+    return path
+
+
+def _mesh_path(filename: str, base: Path | None, packages: Mapping[str, Path],
+               refuse: Callable[[str], UrdfError]) -> tuple[Path, list[Path]]:
+    """The path a mesh's file name points to (not resolved) and the folders it may lie in."""
     roots = [p.resolve() for p in packages.values()]
     if filename.startswith("package://"):
         name, _, rest = filename[len("package://"):].partition("/")
@@ -623,16 +657,7 @@ def resolve_mesh(filename: str, document: UrdfDocument,
         path = local
         if base is not None:
             roots += [base.resolve(), base.resolve().parent]
-    path = path.resolve()
-    if not any(path.is_relative_to(root) for root in roots):
-        raise refuse("outside the robot's folders (pass its folder in package_dirs)")
-    if path.suffix.lower() not in MESH_TYPES:
-        raise refuse(f"not a mesh symoro draws ({', '.join(MESH_TYPES)})")
-    if not path.is_file():
-        raise refuse(f"no such file {path}")
-    if path.stat().st_size > MAX_MESH_BYTES:
-        raise refuse(f"larger than {MAX_MESH_BYTES} bytes")
-    return path
+    return path, roots
 
 
 # -- writing ----------------------------------------------------------------------------------
