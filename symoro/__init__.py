@@ -27,11 +27,7 @@ from symoro.dynamics import (
     idm,
     inertia_matrix,
     lagrange,
-    mobile_jacobian,
-    posture_kinematics,
     rigid_robot,
-    wheel_constraints,
-    wheels,
 )
 from symoro.geometry.igm import IGMError, IGMModel, igm
 from symoro.geometry.loops import loop_constraints, loop_solution, solve_loops
@@ -58,8 +54,12 @@ from symoro.kinematics import (
                              jacobian_determinant,
                              jdot_qdot,
                              kinematic_constraints,
+                             mobile_jacobian,
+                             posture_kinematics,
                              singularities,
                              velocities,
+                             wheel_constraints,
+                             wheels,
 )
 from symoro.robot import Frame, Joint, Link, Robot, RobotError, RobotWarning, Structure
 

@@ -6,9 +6,12 @@ One door per model, for every structure (:mod:`.structure` states the rule):
 - :func:`inertia_matrix` — A(q) by composite links [inm]; :func:`ccg` — H(q, q̇) [ccg];
 - :func:`ddm` — direct dynamic model, recursive, without inverting A [ddm];
 - :func:`lagrange` — A, the Christoffel form of C and Q from the energies [lag];
-- wheeled mobile robots (paper §IV-E): :func:`wheels`, :func:`wheel_constraints`,
-  :func:`mobile_jacobian`, :func:`posture_kinematics`; :func:`rigid_robot` (flexible joints
-  made rigid).
+- :func:`rigid_robot` (flexible joints made rigid).
+
+The wheel kinematics of a mobile robot (paper §IV-E), on which its dynamic models are
+projected — :func:`wheels`, :func:`wheel_constraints`, :func:`mobile_jacobian`,
+:func:`posture_kinematics` — are those of :mod:`symoro.kinematics.wheels`, still
+importable from here.
 
 The models of one structure (``closed_loop_idm``, ``floating_idm``, ``base_wrench``,
 ``mobile_ccg``…) were public doors before this release: they still work, with a
@@ -27,8 +30,8 @@ from symoro.deprecation import deprecated, module_getattr
 from symoro.dynamics import closed_loop, flexible, floating, mobile
 from symoro.dynamics.flexible import rigid_robot
 from symoro.dynamics.lagrange import lagrange
-from symoro.dynamics.mobile import mobile_jacobian, posture_kinematics, wheel_constraints, wheels
 from symoro.dynamics.structure import ccg, ddm, idm, inertia_matrix
+from symoro.kinematics.wheels import mobile_jacobian, posture_kinematics, wheel_constraints, wheels
 
 __all__ = ["idm", "ccg", "inertia_matrix", "ddm", "lagrange", "rigid_robot", "wheels",
            "wheel_constraints", "mobile_jacobian", "posture_kinematics"]

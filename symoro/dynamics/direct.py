@@ -53,13 +53,13 @@ import sympy
 
 from symoro.core.equations import EquationSystem, new_system
 from symoro.core.frames import cross, skew
+from symoro.core.linear import solve_symmetric
 from symoro.core.model import Model
 from symoro.deprecation import module_getattr
 from symoro.dynamics.inertia import (
     CompositeLink,
     composite_link,
     rotate_symmetric,
-    solve_symmetric,
     transfer,
 )
 from symoro.dynamics.tree import tree_children, tree_links
@@ -522,21 +522,27 @@ def three_step_model(robot: Robot, name: str, title: str, *,
     es = new_system(robot, outputs=(*qdd_names.values(), *gam_names.values(), *base))
     dynamics = DirectDynamics(es, robot, known=known, torques=torques, floating=floating)
     qdd = dynamics.run(qdd_names, gam_names)
-    result: list[sympy.Expr] = []
-    if floating:
-        assert dynamics.base_acceleration is not None
-        v, w = dynamics.base_acceleration
-        vb = sympy.Matrix([es.output(n, x + g) for n, x, g in
-                           zip(BASE_ACCELERATION[:3], v, robot.G, strict=True)])
-        wb = sympy.Matrix([es.output(n, x)
-                           for n, x in zip(BASE_ACCELERATION[3:], w, strict=True)])
-        result += list(vb) + list(wb)
-        if world:
-            R = robot.base_transform[:3, :3]
-            for n, x in zip(WORLD_ACCELERATION, list(R * vb) + list(R * wb), strict=True):
-                es.output(n, x)
+    result = _base_outputs(es, robot, dynamics, world) if floating else []
     result += [qdd[j] if j in qdd else dynamics.gam[j] for j in joints]
     order = [*base[:6], *(indexed_name("QDP" if j in qdd else "GAM", j, wide=robot.wide)
                           for j in joints), *base[6:]]
     es.sort_outputs(order)
     return es.model(name, sympy.Matrix(result), robot=robot, title=title).pruned()
+
+
+def _base_outputs(es: EquationSystem, robot: Robot, dynamics: DirectDynamics,
+                  world: bool) -> list[sympy.Expr]:
+    """The outputs of a floating base's acceleration: ``0V̇b`` (``VPB1..3``, ``WPB1..3``,
+    eq. 39, gravity added back) and, with ``world``, ``WV̇b`` (``VPW1..3``, ``WPW1..3``, eq.
+    40); returns ``0V̇b``, the first entries of the model's result."""
+    assert dynamics.base_acceleration is not None
+    v, w = dynamics.base_acceleration
+    vb = sympy.Matrix([es.output(n, x + g) for n, x, g in
+                       zip(BASE_ACCELERATION[:3], v, robot.G, strict=True)])
+    wb = sympy.Matrix([es.output(n, x)
+                       for n, x in zip(BASE_ACCELERATION[3:], w, strict=True)])
+    if world:
+        R = robot.base_transform[:3, :3]
+        for n, x in zip(WORLD_ACCELERATION, list(R * vb) + list(R * wb), strict=True):
+            es.output(n, x)
+    return list(vb) + list(wb)

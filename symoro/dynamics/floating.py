@@ -45,9 +45,10 @@ from symoro.core.equations import new_system
 from symoro.core.model import Model
 from symoro.dynamics.direct import three_step_model
 from symoro.dynamics.flexible import elastic_torques, flexible_joints
-from symoro.dynamics.inertia import BASE_COORDINATES, inertia_entries
+from symoro.dynamics.inertia import inertia_entries
 from symoro.dynamics.newton_euler import NewtonEuler
 from symoro.kinematics.recursion import base_state
+from symoro.kinematics.tree import base_coordinates
 from symoro.robot import Robot, indexed_name
 
 __all__ = ["floating_idm", "floating_ddm", "base_wrench", "floating_inertia_matrix",
@@ -55,29 +56,6 @@ __all__ = ["floating_idm", "floating_ddm", "base_wrench", "floating_inertia_matr
 
 #: Names of the wrench on the base: force ``FB1..3`` and moment about O0 ``NB1..3``.
 BASE_WRENCH = ("FB1", "FB2", "FB3", "NB1", "NB2", "NB3")
-
-
-def base_coordinates(robot: Robot) -> tuple[int, ...]:
-    """The coordinates of the base motion, indices in ``(vx, vy, vz, ωx, ωy, ωz)``.
-
-    All six for a floating base; for a wheeled mobile base, the planar motion
-    ``(vx, vy, ωz)`` — its ``V0`` must be ``(VX, VY, 0)`` and ``W0`` ``(0, 0, WZ)``.
-
-    >>> import symoro as sm
-    >>> base_coordinates(sm.robots.load("mobile"))
-    (0, 1, 5)
-    """
-    if robot.is_floating:
-        return tuple(range(6))
-    if robot.is_mobile:
-        motion = (*robot.V0, *robot.W0)
-        for c in (2, 3, 4):
-            if motion[c] != 0:
-                raise ValueError(f"{robot.name}: a wheeled mobile base moves in the plane "
-                                 f"x0 y0: {BASE_COORDINATES[c]} must be 0 in V0, W0, got "
-                                 f"{motion[c]}")
-        return (0, 1, 5)
-    raise ValueError(f"{robot.name}: a fixed base has no base coordinates")
 
 
 def _check(robot: Robot, what: str) -> None:

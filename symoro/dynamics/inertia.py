@@ -46,15 +46,15 @@ A12 = AN2_31
 
 from __future__ import annotations
 
-from typing import Sequence
-
 import sympy
 
 from symoro.core.equations import EquationSystem, new_system
 from symoro.core.frames import FrameGeometry, cross, skew
+from symoro.core.linear import solve_symmetric
 from symoro.core.model import Model
 from symoro.deprecation import module_getattr
 from symoro.dynamics.tree import tree_children, tree_links
+from symoro.kinematics.tree import BASE_COORDINATES
 from symoro.robot import INERTIA_FIELDS, Robot, indexed_name
 
 __all__ = ["tree_inertia_matrix", "solve_symmetric", "inertia_entries", "CompositeLink",
@@ -66,9 +66,6 @@ __getattr__ = module_getattr("symoro.dynamics.inertia", {
                        "symoro.inertia_matrix (any structure; inertia.tree_inertia_matrix: "
                        "the tree's)"),
 })
-
-#: The six coordinates of a moving base: the velocity of O0 then ω0, in frame 0.
-BASE_COORDINATES = ("vx", "vy", "vz", "wx", "wy", "wz")
 
 _PAIRS = {"z": (0, 1), "x": (1, 2)}
 _INERTIA_NAMES = INERTIA_FIELDS
@@ -201,9 +198,10 @@ def inertia_entries(es: EquationSystem, robot: Robot, prefix: str = "A", *,
     """The matrix A over the moving joints, its entries named ``{prefix}ij`` in ``es``.
 
     With ``output`` the entries are declared outputs, else plain intermediate variables.
-    ``root`` lists coordinates of a moving base (indices in :data:`BASE_COORDINATES`): they
-    come first, with the blocks A11 (composite link 0) and A12 of paper eq. (30), named
-    ``{prefix}BBcd`` and ``{prefix}Bcj`` (c, d = 1..6 the base coordinates).
+    ``root`` lists coordinates of a moving base (indices in
+    :data:`~symoro.kinematics.tree.BASE_COORDINATES`): they come first, with the blocks A11
+    (composite link 0) and A12 of paper eq. (30), named ``{prefix}BBcd`` and ``{prefix}Bcj``
+    (c, d = 1..6 the base coordinates).
     """
     joints = robot.moving_joints
     geometry = {j: FrameGeometry(es, robot, j) for j in tree_links(robot)}
@@ -262,42 +260,3 @@ def tree_inertia_matrix(robot: Robot) -> Model:
     return es.model("inm", A, robot=robot,
                     title=f"Inertia matrix of {robot.name}").pruned()
 
-
-def solve_symmetric(es: EquationSystem, A: sympy.Matrix, b: Sequence[sympy.Expr],
-                    names: Sequence[str], tag: str = "", *,
-                    output: bool = True) -> list[sympy.Expr]:
-    """``x`` with ``A x = b`` for a symmetric positive definite A, by LDLᵀ, customised.
-
-    ``A = L D Lᵀ`` (L unit lower triangular) with ``LDij = Lij Dj`` kept::
-
-        Dj = Ajj − Σk<j LDjk Ljk,   Lij = (Aij − Σk<j Lik LDjk) / Dj
-        y = L⁻¹ b,  z = y / D,  x = L⁻ᵀ z
-
-    The unknowns are named ``names`` and declared outputs (plain intermediate variables
-    without ``output``); the factors are ``LDL..``, ``DL..`` (``JDLj = 1/Dj``).  Exact zeros
-    of A (joints that do not couple) vanish.
-    """
-    n = A.rows
-    zero = sympy.Integer(0)
-    L = sympy.zeros(n, n)
-    LD = sympy.zeros(n, n)
-    D: list[sympy.Expr] = []
-    inv: list[sympy.Expr] = []
-    for j in range(n):
-        for k in range(j):
-            LD[j, k] = es.assign(es.name(f"LDL{tag}", j + 1, k + 1), L[j, k] * D[k])
-        D.append(es.assign(es.name(f"DL{tag}", j + 1),
-                           A[j, j] - sum((LD[j, k] * L[j, k] for k in range(j)), zero)))
-        inv.append(es.assign(es.name(f"JDL{tag}", j + 1), 1 / D[j]))
-        for i in range(j + 1, n):
-            value = A[i, j] - sum((L[i, k] * LD[j, k] for k in range(j)), zero)
-            L[i, j] = es.assign(es.name(f"LL{tag}", i + 1, j + 1), value * inv[j])
-    y: list[sympy.Expr] = []
-    for i in range(n):
-        y.append(es.assign(es.name(f"YL{tag}", i + 1),
-                           b[i] - sum((L[i, k] * y[k] for k in range(i)), zero)))
-    x: list[sympy.Expr] = [zero] * n
-    for i in reversed(range(n)):
-        value = y[i] * inv[i] - sum((L[k, i] * x[k] for k in range(i + 1, n)), zero)
-        x[i] = es.output(names[i], value) if output else es.assign(names[i], value)
-    return x

@@ -33,7 +33,7 @@ Examples
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping
+from typing import Iterable, Mapping, Sequence
 
 import sympy
 
@@ -163,7 +163,6 @@ def lagrange(robot: Robot, *, tree: bool = False) -> Model:
     if reason is not None:
         raise ValueError(reason)
     joints = list(robot.moving_joints)
-    n = len(joints)
     wide = robot.wide
     a_names = [indexed_name("A", i, j, wide=wide) for i in joints for j in joints]
     c_names = [indexed_name("C", i, j, wide=wide) for i in joints for j in joints]
@@ -172,15 +171,39 @@ def lagrange(robot: Robot, *, tree: bool = False) -> Model:
     A = inertia_entries(es, robot)            # outputs Aij, i <= j (zeros off the paths)
     U = es.assign("UP", potential_energy(es, robot))
     equations = list(es.equations)
-    q = {j: robot.frame(j).q for j in joints}
-    qp = {j: robot.joint(j).QP for j in joints}
-    # ∂A/∂qk and ∂U/∂qk on the customised equations
+    dA, Q = _gradients(es, robot, equations, A, U)
+    C = _christoffel(es, robot, dA)
+    Qv = sympy.Matrix([es.output(es.name("Q", j), Q[m]) for m, j in enumerate(joints)])
+    es.output("U", U)
+    result = sympy.Matrix.hstack(A, C, Qv)
+    return es.model("lag", result, robot=robot,
+                    title=f"Lagrange model (A, C, Q) of {robot.name}").pruned()
+
+
+def _gradients(es: EquationSystem, robot: Robot,
+               equations: Sequence[tuple[sympy.Symbol, sympy.Expr]], A: sympy.Matrix,
+               U: sympy.Expr,
+               ) -> tuple[dict[int, sympy.Matrix], list[sympy.Expr]]:
+    """``∂A/∂qk`` and ``∂U/∂qk`` for each moving joint k, on the customised ``equations``."""
+    joints = list(robot.moving_joints)
+    n = len(joints)
     dA: dict[int, sympy.Matrix] = {}
     Q = []
     for k in joints:
-        d = differentiate(es, equations, q[k], str(k))
-        dA[k] = sympy.Matrix(n, n, [_derivative(e, d, q[k]) for e in A])
-        Q.append(_derivative(U, d, q[k]))
+        q = robot.frame(k).q
+        d = differentiate(es, equations, q, str(k))
+        dA[k] = sympy.Matrix(n, n, [_derivative(e, d, q) for e in A])
+        Q.append(_derivative(U, d, q))
+    return dA, Q
+
+
+def _christoffel(es: EquationSystem, robot: Robot, dA: Mapping[int, sympy.Matrix],
+                 ) -> sympy.Matrix:
+    """The outputs ``Cij`` of ``C = (Ȧ + D − Dᵀ) / 2``, ``Dij = Σk ∂Aik/∂qj q̇k``, with
+    ``Ȧ = Σk ∂A/∂qk q̇k`` (``ADij``, ``DAij`` in ``es``)."""
+    joints = list(robot.moving_joints)
+    n = len(joints)
+    qp = {j: robot.joint(j).QP for j in joints}
     pos = {j: m for m, j in enumerate(joints)}
     Adot = sympy.zeros(n, n)
     D = sympy.zeros(n, n)
@@ -192,13 +215,8 @@ def lagrange(robot: Robot, *, tree: bool = False) -> Model:
                     es.name("AD", i, j), value)
             D[pos[i], pos[j]] = es.assign(es.name("DA", i, j), sum(
                 (dA[j][pos[i], pos[k]] * qp[k] for k in joints), ZERO))
-    C = sympy.Matrix(n, n, lambda r, c: es.output(
+    return sympy.Matrix(n, n, lambda r, c: es.output(
         es.name("C", joints[r], joints[c]), (Adot[r, c] + D[r, c] - D[c, r]) / 2))
-    Qv = sympy.Matrix([es.output(es.name("Q", j), Q[pos[j]]) for j in joints])
-    es.output("U", U)
-    result = sympy.Matrix.hstack(A, C, Qv)
-    return es.model("lag", result, robot=robot,
-                    title=f"Lagrange model (A, C, Q) of {robot.name}").pruned()
 
 
 def _derivative(expr: sympy.Expr, d: Mapping[sympy.Symbol, sympy.Expr],

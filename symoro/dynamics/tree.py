@@ -1,7 +1,9 @@
-"""The tree the dynamic recursions run over (guide §4.2): its links and their children.
+"""The tree the dynamic recursions run over (guide §4.2), and the check of a fixed base.
 
-For a closed-loop robot the recursions run on the equivalent tree, links 1..NL (guide §1.5):
-the frames NL+1..NF close the loops and carry no link.
+The links and their children are those of the kinematic recursions,
+:mod:`symoro.kinematics.tree` (imported here under their former path): for a closed-loop
+robot the recursions run on the equivalent tree, links 1..NL (guide §1.5), the frames
+NL+1..NF closing the loops and carrying no link.
 
 >>> from symoro.robot import Robot
 >>> tree = Robot.from_table("y", sigma=[0, 0, 0], ant=[0, 1, 1])
@@ -11,19 +13,10 @@ the frames NL+1..NF close the loops and carry no link.
 
 from __future__ import annotations
 
+from symoro.kinematics.tree import tree_children, tree_links
 from symoro.robot import Robot
 
 __all__ = ["tree_links", "tree_children", "check_fixed_base"]
-
-
-def tree_links(robot: Robot) -> tuple[int, ...]:
-    """The links of the (equivalent) tree: frames 1..NL."""
-    return tuple(range(1, robot.nl + 1))
-
-
-def tree_children(robot: Robot, j: int) -> tuple[int, ...]:
-    """Links of the tree articulated on link j (loop-closing frames excluded)."""
-    return tuple(k for k in robot.children(j) if k <= robot.nl)
 
 
 def check_fixed_base(robot: Robot, what: str) -> None:

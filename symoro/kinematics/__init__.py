@@ -10,7 +10,11 @@ Every model is a function ``robot -> Model``:
 - :func:`velocities` [vel], :func:`accelerations` [acc], :func:`jdot_qdot` [jpqp];
 - :func:`kinematic_constraints` [ckel]: q̇p = W q̇a for the passive and cut joints of the
   loops (``robot.passive_joints`` are the rows of W), with :func:`g_matrix` /
-  :func:`g_numeric` (G = ∂q̇/∂q̇a, the matrix of the closed-loop dynamic model).
+  :func:`g_numeric` (G = ∂q̇/∂q̇a, the matrix of the closed-loop dynamic model);
+- wheeled mobile robots (paper §IV-E, :mod:`symoro.kinematics.wheels`): :func:`wheels`,
+  the constraints ``W q̇ = 0`` of the wheels on the ground (:func:`wheel_constraints`),
+  their solution ``q̇ = G q̇a`` (:func:`mobile_jacobian`) and the rate of the posture of
+  the base (:func:`posture_kinematics`).
 """
 
 from symoro.kinematics.constraints import g_matrix, g_numeric, kinematic_constraints
@@ -22,8 +26,15 @@ from symoro.kinematics.determinant import (
 )
 from symoro.kinematics.jacobian import jacobian
 from symoro.kinematics.velocities import accelerations, jdot_qdot, velocities
+from symoro.kinematics.wheels import (
+                                      mobile_jacobian,
+                                      posture_kinematics,
+                                      wheel_constraints,
+                                      wheels,
+)
 
 __all__ = ["jacobian", "jacobian_determinant", "singularities", "inverse_jacobian",
            "jacobian_matrix",
            "velocities", "accelerations", "jdot_qdot",
-           "kinematic_constraints", "g_matrix", "g_numeric"]
+           "kinematic_constraints", "g_matrix", "g_numeric",
+           "wheels", "wheel_constraints", "mobile_jacobian", "posture_kinematics"]
