@@ -16,7 +16,7 @@ Errors a user can make (a bad file, an unknown model or robot, a bad frame) end 
 on the standard error and exit status 2.
 
 The models are those of the registry :mod:`symoro.models` (:data:`MODELS`, by SYMORO+'s file
-extension), the languages its :data:`LANGUAGES`.
+extension), the languages those of :data:`symoro.models.LANGUAGES`.
 
 Examples
 --------
@@ -43,14 +43,16 @@ from symoro.io.expr import ExpressionError
 from symoro.io.par import ParError, load_par, save_par
 from symoro.io.urdf import UrdfError
 from symoro.io.urdf_mdh import load_urdf
-from symoro.models import MODELS
-from symoro.models import ModelSpec as ModelEntry
+from symoro.models import MODELS, ModelSpec
 from symoro.robot import RobotError
 
-__all__ = ["main", "MODELS", "ModelEntry", "LANGUAGES", "load_robot", "build_model"]
+__all__ = ["main", "MODELS", "load_robot", "build_model"]
 
-#: The ``--lang`` names, those of :data:`symoro.models.LANGUAGES`.
-LANGUAGES = tuple(registry.LANGUAGES)
+# one name for the registry's entry type, one table of languages: those of symoro.models
+__getattr__ = deprecation.module_getattr("symoro.cli", {
+    "ModelEntry": (lambda: ModelSpec, "symoro.models.ModelSpec"),
+    "LANGUAGES": (lambda: tuple(registry.LANGUAGES), "tuple(symoro.models.LANGUAGES)"),
+})
 
 
 class CliError(Exception):
@@ -125,7 +127,7 @@ def load_robot(spec: str) -> Any:
     return robots.load(spec)
 
 
-def _entry(model: str) -> ModelEntry:
+def _entry(model: str) -> ModelSpec:
     model = registry.ALIASES.get(model, (model, {}))[0]
     entry = MODELS.get(model)
     if entry is None:
@@ -165,22 +167,7 @@ def build_model(model: str, robot: Any, *, frames: Sequence[int] | None = None,
         An unknown model, frames or ``base_params`` the model does not take.
     """
     entry = _entry(model)
-    options: dict[str, Any] = {}
-    if model in registry.ALIASES:
-        new, implied = registry.ALIASES[model]
-        shown = " ".join([new, *(f"--{k}" for k in implied)])
-        deprecation.warn(f"the model name {model!r}", f"{shown!r} (the model follows the "
-                         f"robot's structure)")
-        options.update(implied)
-    if tree:
-        if "tree" not in {option.name for option in entry.options}:
-            with_tree = [k for k, e in MODELS.items() if any(o.name == "tree" for o in e.options)]
-            raise CliError(f"--tree applies to {', '.join(with_tree)}, not to {model!r}")
-        options["tree"] = True
-    if base_params and entry.base is None:
-        raise CliError("--base-params applies to dynamic models "
-                       f"({', '.join(k for k, e in MODELS.items() if e.base)}), "
-                       f"not to {model!r}")
+    options = _options(model, entry, tree, base_params)
     if entry.base == registry.BASE_ROBOT:
         robot = base_robot(robot) if base_params else robot
     elif entry.base is not None:
@@ -191,7 +178,34 @@ def build_model(model: str, robot: Any, *, frames: Sequence[int] | None = None,
     return _CALLERS[entry.call](function, robot, frames, **options)
 
 
-def _check_frames(entry: ModelEntry, function: Callable[..., Any], robot: Any,
+def _options(model: str, entry: ModelSpec, tree: bool, base_params: bool) -> dict[str, Any]:
+    """The keyword options of ``model``: those a former name implies, ``--tree``; refuses
+    ``--tree`` and ``--base-params`` where they do not apply."""
+    options: dict[str, Any] = {}
+    if model in registry.ALIASES:
+        implied = registry.ALIASES[model][1]
+        deprecation.warn(f"the model name {model!r}", f"{_replacement(model)!r} (the model "
+                         f"follows the robot's structure)")
+        options.update(implied)
+    if tree:
+        if "tree" not in {option.name for option in entry.options}:
+            with_tree = [k for k, e in MODELS.items() if any(o.name == "tree" for o in e.options)]
+            raise CliError(f"--tree applies to {', '.join(with_tree)}, not to {model!r}")
+        options["tree"] = True
+    if base_params and entry.base is None:
+        raise CliError("--base-params applies to dynamic models "
+                       f"({', '.join(k for k, e in MODELS.items() if e.base)}), "
+                       f"not to {model!r}")
+    return options
+
+
+def _replacement(model: str) -> str:
+    """The command that replaces the former model name ``model`` (``bwr``: ``idm --tree``)."""
+    new, implied = registry.ALIASES[model]
+    return " ".join([new, *(f"--{k}" for k in implied)])
+
+
+def _check_frames(entry: ModelSpec, function: Callable[..., Any], robot: Any,
                   frames: Sequence[int]) -> None:
     """Each frame in the range of its menu option (``frame``: 0..NF, ``frame_or_world``:
     -1..NF), read from the registry; the model checks the rest (e.g. n >= 1).  Called after
@@ -223,7 +237,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("model", help="model to build (e.g. fgm, idm), or 'list'")
     parser.add_argument("robot", nargs="?",
                         help="a .par or .urdf file, or a sample robot's name")
-    parser.add_argument("--lang", choices=LANGUAGES, default="text",
+    parser.add_argument("--lang", choices=tuple(registry.LANGUAGES), default="text",
                         help="output language (default: text)")
     parser.add_argument("--frames", type=int, nargs="+", metavar="K",
                         help="frames of trm/fgm (I J), dgm (J ...), jac/det/ijac (N [I [J]])")
@@ -243,7 +257,7 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _render(model: Any, entry: ModelEntry, lang: str, name: str | None) -> str:
+def _render(model: Any, entry: ModelSpec, lang: str, name: str | None) -> str:
     if lang not in entry.languages:
         raise CliError(f"{entry.name} prints as {' or '.join(entry.languages)}, not {lang}")
     language = registry.LANGUAGES[lang]
@@ -278,21 +292,7 @@ def _run(args: argparse.Namespace) -> int:
     if not entry.returns_model and (args.cse or args.no_prune):
         raise CliError(f"--cse and --no-prune apply to models, not to {entry.name!r}")
     robot = load_robot(args.robot)
-    if args.model in registry.ALIASES:
-        new, implied = registry.ALIASES[args.model]
-        print(f"symoro: the model name {args.model!r} is deprecated: use "
-              f"{' '.join([new, *(f'--{k}' for k in implied)])!r} (the model follows the "
-              "robot's structure)", file=sys.stderr)
-    with warnings.catch_warnings():  # said above, once, in the command's words
-        warnings.simplefilter("ignore", DeprecationWarning)
-        model = build_model(args.model, robot, frames=args.frames,
-                            base_params=args.base_params, tree=args.tree)
-    if entry.returns_model:
-        model = model if args.no_prune else model.pruned()
-        model = model.cse() if args.cse else model
-        summary = f"{len(model.equations)} equations, {model.ops()}"
-    else:  # the base parameters: a table, or the robot of base parameters as a .par
-        summary = f"{len(model.parameters)} base parameters"
+    model, summary = _built(args, entry, robot)
     if args.output and not entry.returns_model and args.output.lower().endswith(".par"):
         _write(args.output, lambda path: save_par(model.robot, path))
         summary += f", robot {model.robot.name}"
@@ -306,6 +306,23 @@ def _run(args: argparse.Namespace) -> int:
     print(f"{args.model} of {robot_name}: {summary}"
           + (f"; written to {args.output}" if args.output else ""), file=sys.stderr)
     return 0
+
+
+def _built(args: argparse.Namespace, entry: ModelSpec, robot: Any) -> tuple[Any, str]:
+    """The model the command asks for, pruned and CSE'd as asked, and its one-line summary."""
+    if args.model in registry.ALIASES:
+        print(f"symoro: the model name {args.model!r} is deprecated: use "
+              f"{_replacement(args.model)!r} (the model follows the robot's structure)",
+              file=sys.stderr)
+    with warnings.catch_warnings():  # said above, once, in the command's words
+        warnings.simplefilter("ignore", DeprecationWarning)
+        model = build_model(args.model, robot, frames=args.frames,
+                            base_params=args.base_params, tree=args.tree)
+    if not entry.returns_model:  # the base parameters: a table, or their robot as a .par
+        return model, f"{len(model.parameters)} base parameters"
+    model = model if args.no_prune else model.pruned()
+    model = model.cse() if args.cse else model
+    return model, f"{len(model.equations)} equations, {model.ops()}"
 
 
 def _user_errors() -> tuple[type[BaseException], ...]:

@@ -32,7 +32,7 @@ def test_list_names_models_and_samples(capsys):
     assert lines[-1].strip() == ", ".join(sm.robots.names())
 
 
-@pytest.mark.parametrize("lang", cli.LANGUAGES)
+@pytest.mark.parametrize("lang", tuple(models.LANGUAGES))
 def test_every_language_and_the_operation_count_on_stderr(lang, capsys):
     status, out, err = run(["fgm", "rx90", "--lang", lang], capsys)
     model = sm.fast_dgm(sm.robots.load("rx90")).pruned()
@@ -123,8 +123,7 @@ def test_user_errors_are_one_line_with_status_2(argv, message, capsys):
 
 
 def test_registry_is_the_command_s_table():
-    assert cli.MODELS is models.MODELS and cli.ModelEntry is models.ModelSpec
-    assert cli.LANGUAGES == tuple(models.LANGUAGES)
+    assert cli.MODELS is models.MODELS
     with pytest.raises(cli.CliError, match="unknown model 'zzz'"):
         cli.build_model("zzz", sm.robots.load("planar2r"))
 

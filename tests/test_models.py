@@ -44,11 +44,8 @@ def test_lookups():
 
 def test_the_readers_use_the_registry():
     assert cli.MODELS is models.MODELS
-    assert cli.LANGUAGES == tuple(models.LANGUAGES)
-    assert menu.MENU == models.menu_entries() and menu.MenuEntry is models.ModelSpec
+    assert menu.MENU == models.menu_entries()
     assert menu.Option is models.Option
-    assert menu.LANGUAGES == {lang.label: (lang.method, lang.extension)
-                              for lang in models.LANGUAGES.values()}
     assert {"idm", "inm", "ccg", "ddm", "lag", "dim", "energy"} <= models.DYNAMIC_MODELS
     assert "fgm" not in models.DYNAMIC_MODELS
     # the text printer asks the registry (symoro.services), it keeps no list of its own

@@ -72,6 +72,7 @@ def count_ops(expr: sympy.Basic) -> OpCount:
     >>> sm.count_ops(a * b + sympy.sin(a))
     OpCount(add=1, mul=1, func=1)
     """
+    # complexity: the counting rule, one case per kind of node, kept as one table to read
     add = mul = func = 0
     stack = [(expr, False)]
     while stack:

@@ -358,6 +358,52 @@ class _Normal:
         return [n for n, w in zip(names, weight, strict=False) if w > 1e-6]
 
 
+def _group_sigmas(groups: list[_Factor]) -> np.ndarray:
+    """σ of each group's errors, from its own least-squares residual (the weights of
+    weighted least squares: each group of rows divided by its σ)."""
+    sigma_rows = np.ones(len(groups))
+    for k, group in enumerate(groups):
+        if not group.rows or not np.any(group.G):
+            continue
+        alone = _Normal(group.G, group.b, group.yy, group.rows)
+        residual = alone.residual2(alone.solve())
+        # a floor relative to the group's data: exact data (a simulation) have errors at
+        # the round-off level, whose ratios would be arbitrary weights
+        floor = 1e-8 * np.sqrt(group.yy / group.rows)
+        if group.rows > alone.rank:
+            sigma_rows[k] = max(np.sqrt(residual / (group.rows - alone.rank)), floor)
+    return sigma_rows
+
+
+def _diagnoses(system: _Normal, names: Sequence[str], relative: np.ndarray,
+               condition_scaled: float, percent: float, conditioning: float) -> list[str]:
+    """What is wrong with the data, one message each: a rank lost, a bad conditioning,
+    parameters of large relative σ."""
+    c, rank = len(names), system.rank
+    if rank < c:
+        return [f"W has rank {rank} < {c} parameters: the data do not separate "
+                f"{', '.join(system.null_names(names))} (badly excited trajectory: give "
+                "these joints motion, or fix these parameters)"]
+    messages = []
+    if condition_scaled > conditioning:
+        messages.append(f"badly conditioned observation matrix: condition number "
+                        f"{condition_scaled:.3g} with unit columns (> {conditioning:g})")
+    poor = [n for n, r in zip(names, relative, strict=False) if r > percent]
+    if poor:
+        messages.append(f"%sigma above {percent:g}% for {', '.join(poor)}: these parameters "
+                        "are poorly identified by these data (or negligible)")
+    return messages
+
+
+def _conditions(system: _Normal) -> tuple[float, float]:
+    """The condition numbers of W, as it is and with unit columns."""
+    lam = np.maximum(system.eigenvalues, 0.0)
+    condition_scaled = float(np.sqrt(lam[-1] / lam[0])) if lam[0] > 0 else float("inf")
+    raw = np.linalg.eigvalsh(system.G)
+    condition = float(np.sqrt(raw[-1] / raw[0])) if raw[0] > 0 else float("inf")
+    return condition, condition_scaled
+
+
 def _solve(groups: list[_Factor], names: Sequence[str], weighted: bool,
            percent: float, conditioning: float,
            exact: Any = None) -> Identification:
@@ -365,37 +411,19 @@ def _solve(groups: list[_Factor], names: Sequence[str], weighted: bool,
     rows = sum(g.rows for g in groups)
     if rows <= c:
         raise ValueError(f"identify: {rows} observations for {c} parameters: more data needed")
-    sigma_rows = np.ones(len(groups))
-    if weighted and len(groups) > 1:
-        for k, group in enumerate(groups):
-            if not group.rows or not np.any(group.G):
-                continue
-            alone = _Normal(group.G, group.b, group.yy, group.rows)
-            residual = alone.residual2(alone.solve())
-            # a floor relative to the group's data: exact data (a simulation) have errors
-            # at the round-off level, whose ratios would be arbitrary weights
-            floor = 1e-8 * np.sqrt(group.yy / group.rows)
-            if group.rows > alone.rank:
-                sigma_rows[k] = max(np.sqrt(residual / (group.rows - alone.rank)), floor)
+    sigma_rows = _group_sigmas(groups) if weighted and len(groups) > 1 \
+        else np.ones(len(groups))
     w = 1.0 / sigma_rows ** 2
     system = _Normal(sum(g.G * wk for g, wk in zip(groups, w, strict=False)),
                      sum(g.b * wk for g, wk in zip(groups, w, strict=False)),
                      sum(g.yy * wk for g, wk in zip(groups, w, strict=False)), rows)
     rank = system.rank
-    lam = np.maximum(system.eigenvalues, 0.0)
-    condition_scaled = float(np.sqrt(lam[-1] / lam[0])) if lam[0] > 0 else float("inf")
-    raw = np.linalg.eigvalsh(system.G)
-    condition = float(np.sqrt(raw[-1] / raw[0])) if raw[0] > 0 else float("inf")
+    condition, condition_scaled = _conditions(system)
     x = system.solve()
     residual2 = system.residual2(x)
     if exact is not None and residual2 <= 1e-12 * system.yy:  # below what G can resolve
         residual2 = float(sum(wk * r for wk, r in zip(w, exact(x), strict=False)))
-    messages = []
     if rank < c:
-        lost = system.null_names(names)
-        messages.append(f"W has rank {rank} < {c} parameters: the data do not separate "
-                        f"{', '.join(lost)} (badly excited trajectory: give these joints "
-                        "motion, or fix these parameters)")
         sigma = np.full(c, np.inf)
         covariance = np.full((c, c), np.inf)
     else:
@@ -403,13 +431,7 @@ def _solve(groups: list[_Factor], names: Sequence[str], weighted: bool,
         sigma = np.sqrt(np.maximum(np.diag(covariance), 0.0))
     with np.errstate(divide="ignore", invalid="ignore"):
         relative = np.where(np.abs(x) > 0, 100.0 * sigma / np.abs(x), np.inf)
-    if rank == c and condition_scaled > conditioning:
-        messages.append(f"badly conditioned observation matrix: condition number "
-                        f"{condition_scaled:.3g} with unit columns (> {conditioning:g})")
-    poor = [n for n, r in zip(names, relative, strict=False) if r > percent]
-    if rank == c and poor:
-        messages.append(f"%sigma above {percent:g}% for {', '.join(poor)}: these parameters "
-                        "are poorly identified by these data (or negligible)")
+    messages = _diagnoses(system, names, relative, condition_scaled, percent, conditioning)
     for message in messages:
         warnings.warn(message, IdentificationWarning, stacklevel=3)
     total = np.sqrt(system.yy)

@@ -34,9 +34,10 @@ from typing import Any, Mapping
 import numpy as np
 import sympy
 
+from symoro.core.model import Model
 from symoro.geometry.loops import LoopError, loop_solution, solve_loops
-from symoro.identification.numeric import random_states
 from symoro.identification.regressor import RegressorModel, dim
+from symoro.identification.states import random_states
 from symoro.parameters.standard import check_identifiable_robot
 from symoro.robot import Robot
 from symoro.runtime.result import ResultFunction
@@ -145,34 +146,45 @@ def closed_states(robot: Robot, count: int, rng: np.random.Generator,
     The active joints are random; the passive and cut joints come from the closed form of
     :func:`symoro.loop_solution` when it exists, else from :func:`symoro.solve_loops`.
     """
-    unknown = [str(robot.frame(j).q) for j in robot.passive_joints]
     try:
         solution = loop_solution(robot)
     except LoopError:
         solution = None
-    if solution is not None:
-        closed = ResultFunction(solution, values)
-        names = [s.name for s in solution.result]
-        kept: list[dict[str, np.ndarray]] = []
-        total = 0
-        for _ in range(50):  # active values for which the loops do not close are dropped
-            states = random_states(robot, count, rng)
-            with np.errstate(invalid="ignore"):
-                solved = closed(states)[:, :, 0]
-            ok = np.all(np.isfinite(solved), axis=1)
-            for k, name in enumerate(names):
-                states[name] = solved[:, k]
-            kept.append({n: v[ok] for n, v in states.items()})
-            total += int(ok.sum())
-            if total >= count:
-                break
-        if total < count:
-            raise ValueError(f"{robot.name}: random active joint values close the loops too "
-                             "rarely; give the states yourself")
-        return {n: np.concatenate([part[n] for part in kept])[:count] for n in kept[0]}
+    if solution is None:
+        return _solved_states(robot, count, rng, values)
+    return _closed_form_states(robot, solution, count, rng, values)
+
+
+def _closed_form_states(robot: Robot, solution: Model, count: int, rng: np.random.Generator,
+                        values: Mapping[str, float]) -> dict[str, np.ndarray]:
+    """The states of the closed form: random active joints, those where it is real kept."""
+    closed = ResultFunction(solution, values)
+    names = [s.name for s in solution.result]
+    kept: list[dict[str, np.ndarray]] = []
+    total = 0
+    for _ in range(50):  # active values for which the loops do not close are dropped
+        states = random_states(robot, count, rng)
+        with np.errstate(invalid="ignore"):
+            solved = closed(states)[:, :, 0]
+        ok = np.all(np.isfinite(solved), axis=1)
+        for k, name in enumerate(names):
+            states[name] = solved[:, k]
+        kept.append({n: v[ok] for n, v in states.items()})
+        total += int(ok.sum())
+        if total >= count:
+            break
+    if total < count:
+        raise ValueError(f"{robot.name}: random active joint values close the loops too "
+                         "rarely; give the states yourself")
+    return {n: np.concatenate([part[n] for part in kept])[:count] for n in kept[0]}
+
+
+def _solved_states(robot: Robot, count: int, rng: np.random.Generator,
+                   values: Mapping[str, float]) -> dict[str, np.ndarray]:
+    """The states of the numeric loop solve, each started from the last one closed."""
+    unknown = [str(robot.frame(j).q) for j in robot.passive_joints]
     numeric = robot.subs({sympy.Symbol(k, real=True): v for k, v in values.items()
                           if not any(k == q.name for q in robot.joint_variables if q)})
-    columns: dict[str, list[float]] = {n: [] for n in unknown}
     rows: dict[str, list[float]] = {}
     start: dict[str, float] | None = None
     tries = 0
@@ -190,8 +202,25 @@ def closed_states(robot: Robot, count: int, rng: np.random.Generator,
     if len(rows.get(unknown[0], [])) < count:
         raise ValueError(f"{robot.name}: the loops could not be closed at {count} random "
                          "states")
-    del columns
     return {n: np.array(v) for n, v in rows.items()}
+
+
+def _qr_columns(W: np.ndarray) -> tuple[list[int], list[int], np.ndarray, np.ndarray, float]:
+    """The columns of W that the QR decomposition keeps (|Rii| above the tolerance) and
+    drops, the dependent ones as combinations of the kept ones (β), |diag R|, the tolerance
+    (guide Appendix 3, the numerical method)."""
+    cols = W.shape[1]
+    R = np.asarray(np.linalg.qr(W, mode="r")) if cols else np.zeros((0, 0))
+    diagonal = np.abs(np.diag(R)) if cols else np.zeros(0)
+    top = float(diagonal.max()) if cols else 0.0
+    tolerance = W.shape[0] * np.finfo(float).eps * top
+    keep = [i for i in range(cols) if diagonal[i] > tolerance]
+    drop = [i for i in range(cols) if diagonal[i] <= tolerance]
+    if keep and drop:
+        beta = np.linalg.lstsq(R[:, keep], R[:, drop], rcond=None)[0]
+    else:
+        beta = np.zeros((len(keep), len(drop)))
+    return keep, drop, beta, diagonal, tolerance
 
 
 def numeric_base_parameters(robot: Robot, values: Mapping[str, float] | None = None,
@@ -241,17 +270,8 @@ def numeric_base_parameters(robot: Robot, values: Mapping[str, float] | None = N
     else:
         states = random_states(robot, count, rng)
     W = ResultFunction(model, constants)(states).reshape(count * rows, cols)
-    R = np.asarray(np.linalg.qr(W, mode="r")) if cols else np.zeros((0, 0))
-    diagonal = np.abs(np.diag(R)) if cols else np.zeros(0)
-    top = float(diagonal.max()) if cols else 0.0
-    tolerance = W.shape[0] * np.finfo(float).eps * top
+    keep, drop, beta, diagonal, tolerance = _qr_columns(W)
     names = tuple(p.name for p in model.parameters)
-    keep = [i for i in range(cols) if diagonal[i] > tolerance]
-    drop = [i for i in range(cols) if diagonal[i] <= tolerance]
-    if keep and drop:
-        beta = np.linalg.lstsq(R[:, keep], R[:, drop], rcond=None)[0]
-    else:
-        beta = np.zeros((len(keep), len(drop)))
     return NumericBaseParameters(
         standard=names, rank=len(keep), independent=tuple(names[i] for i in keep),
         dependent=tuple(names[i] for i in drop), beta=beta, diagonal=diagonal,

@@ -83,6 +83,17 @@ def _number(value: sympy.Expr, where: str) -> float:
     return float(value)
 
 
+def _inertia(pin: Any, link: Any, j: int) -> Any:
+    """Pinocchio's inertia of link j (about its centre of mass), None for a massless link."""
+    mass = _number(link.M, f"M, link {j}")
+    if mass <= 0:
+        return None
+    com = np.array([_number(getattr(link, k), f"{k}, link {j}") for k in MOMENT_FIELDS]) / mass
+    inertia_o = np.array([[_number(x, f"inertia, link {j}") for x in row]
+                          for row in link.inertia.tolist()])
+    return pin.Inertia(mass, com, inertia_about_com(mass, com, inertia_o))
+
+
 def to_pinocchio(robot: Robot, values: Mapping[str, float] | None = None) -> PinocchioTwin:
     """The Pinocchio twin of the (equivalent) tree of ``robot`` with numeric parameters.
 
@@ -130,15 +141,10 @@ def to_pinocchio(robot: Robot, values: Mapping[str, float] | None = None) -> Pin
             offset[j] = np.eye(4)
             joints.append(j)
             armature.append(_number(link.IA, f"IA, link {j}"))
-        mass = _number(link.M, f"M, link {j}")
-        if mass > 0:
-            com = np.array([_number(getattr(link, k), f"{k}, link {j}")
-                            for k in MOMENT_FIELDS]) / mass
-            inertia_o = np.array([[_number(x, f"inertia, link {j}") for x in row]
-                                  for row in link.inertia.tolist()])
-            inertia_c = inertia_about_com(mass, com, inertia_o)
+        inertia = _inertia(pin, link, j)
+        if inertia is not None:
             body = pin.SE3(offset[j][:3, :3].copy(), offset[j][:3, 3].copy())
-            model.appendBodyToJoint(joint_of[j], pin.Inertia(mass, com, inertia_c), body)
+            model.appendBodyToJoint(joint_of[j], inertia, body)
     model.armature = np.array(armature)
     return PinocchioTwin(model=model, joint_of=joint_of, offset=offset, joints=tuple(joints))
 

@@ -47,7 +47,7 @@ Matrix([[0, 0, 0]])
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping
+from typing import Mapping, Sequence
 
 import numpy as np
 import sympy
@@ -173,6 +173,31 @@ def _sync(es: EquationSystem, reference: dict[sympy.Symbol, float]) -> None:
             reference[symbol] = _number(rhs, reference)
 
 
+def _pivot(M: sympy.Matrix, free_rows: set[int], free_cols: set[int],
+           reference: dict[sympy.Symbol, float]) -> tuple[int, int] | None:
+    """The next pivot (row, column) among the free ones, or None if every entry vanishes at
+    the reference point: exact numbers first (no division to fear); then, among the entries
+    large in their row, the least fill-in (Markowitz); then the largest."""
+    best, score = None, None
+    in_row = {r: sum(M[r, c] != 0 for c in free_cols) for r in free_rows}
+    in_col = {c: sum(M[r, c] != 0 for r in free_rows) for c in free_cols}
+    for r in sorted(free_rows):
+        size = max((abs(_number(M[r, c], reference)) for c in free_cols), default=0.0)
+        for c in sorted(free_cols):
+            entry = M[r, c]
+            if entry == 0:
+                continue
+            value = abs(_number(entry, reference))
+            if not value > 1e-9 * max(size, 1e-300) or not np.isfinite(value):
+                continue
+            relative = value / size if size else 0.0
+            candidate = (entry.is_Number, relative >= 0.25,
+                         -(in_row[r] - 1) * (in_col[c] - 1), relative)
+            if score is None or candidate > score:
+                best, score = (r, c), candidate
+    return best
+
+
 def _eliminate(es: EquationSystem, M: sympy.Matrix,
                reference: dict[sympy.Symbol, float]) -> _Elimination:
     M = M.copy()
@@ -182,25 +207,7 @@ def _eliminate(es: EquationSystem, M: sympy.Matrix,
     steps: list[tuple[int, int, sympy.Expr]] = []
     while free_cols:
         _sync(es, reference)
-        best, score = None, None
-        in_row = {r: sum(M[r, c] != 0 for c in free_cols) for r in free_rows}
-        in_col = {c: sum(M[r, c] != 0 for r in free_rows) for c in free_cols}
-        for r in sorted(free_rows):
-            size = max((abs(_number(M[r, c], reference)) for c in free_cols), default=0.0)
-            for c in sorted(free_cols):
-                entry = M[r, c]
-                if entry == 0:
-                    continue
-                value = abs(_number(entry, reference))
-                if not value > 1e-9 * max(size, 1e-300) or not np.isfinite(value):
-                    continue
-                relative = value / size if size else 0.0
-                # exact numbers first (no division to fear); then, among pivots large in
-                # their row, the least fill-in (Markowitz); then the largest
-                candidate = (entry.is_Number, relative >= 0.25,
-                             -(in_row[r] - 1) * (in_col[c] - 1), relative)
-                if score is None or candidate > score:
-                    best, score = (r, c), candidate
+        best = _pivot(M, free_rows, free_cols, reference)
         if best is None:
             raise ValueError("the loop constraint equations are singular at every "
                              "configuration tried: the loops do not determine the passive "
@@ -251,6 +258,40 @@ def _build(robot: Robot, accelerations: bool) -> tuple[EquationSystem, sympy.Mat
                                     for field in ("QP", "QDP")])
     rows, kept = _loop_rows(robot, es)
     active = list(robot.active_joints)
+    reference = _reference_point(robot, es, rows)
+    chosen = _independent_rows(rows, dependent, len(dependent), reference)
+    M = sympy.Matrix([[rows[r][p - 1] for p in dependent] for r in chosen])
+    Wa = sympy.Matrix([[rows[r][a - 1] for a in active] for r in chosen])
+    elimination = _eliminate(es, M, reference)
+    X = elimination.solve(-Wa, "BK")
+    W = sympy.Matrix(len(dependent), len(active), [
+        es.output(f"W_{p}_{a}", X[r, c]) for r, p in enumerate(dependent)
+        for c, a in enumerate(active)])
+    qp = _joint_outputs(es, robot, W, "QP")
+    if accelerations:
+        b = sympy.Matrix([-e for e in _acceleration_terms(es, robot, qp,
+                                                          [kept[r] for r in chosen])])
+        _joint_outputs(es, robot, W, "QDP", elimination.solve(b, "BPK"))
+    return es, W
+
+
+def _joint_outputs(es: EquationSystem, robot: Robot, W: sympy.Matrix, field: str,
+                   bias: sympy.Matrix | None = None) -> dict[int, sympy.Expr]:
+    """``QPp = Σ Wpa QPa`` (or ``QDPp = Σ Wpa QDPa + bias``) of each passive joint p."""
+    active = list(robot.active_joints)
+    given = [getattr(robot.joint(a), field) for a in active]
+    out = {}
+    for r, p in enumerate(robot.passive_joints):
+        value = sum((W[r, c] * given[c] for c in range(len(active))), sympy.Integer(0))
+        out[p] = es.output(_qp_name(robot, p, field),
+                           value + bias[r, 0] if bias is not None else value)
+    return out
+
+
+def _reference_point(robot: Robot, es: EquationSystem,
+                     rows: Sequence[Sequence[sympy.Expr]]) -> dict[sympy.Symbol, float]:
+    """The reference configuration of the pivots: values of the robot's symbols the rows
+    depend on (through the intermediate variables of ``es``), and of those variables."""
     symbols: set[sympy.Symbol] = set()
     for row in rows:
         for x in row:
@@ -267,46 +308,30 @@ def _build(robot: Robot, accelerations: bool) -> tuple[EquationSystem, sympy.Mat
     reference_symbols: set[sympy.Symbol] = set()
     for s in symbols:
         reference_symbols |= expand(s).free_symbols
-    base_reference = _reference(robot, reference_symbols)
-    reference = dict(base_reference)
+    reference = dict(_reference(robot, reference_symbols))
     _sync(es, reference)  # values of the intermediate variables too
-    chosen = _independent_rows(rows, dependent, len(dependent), reference)
-    M = sympy.Matrix([[rows[r][p - 1] for p in dependent] for r in chosen])
-    Wa = sympy.Matrix([[rows[r][a - 1] for a in active] for r in chosen])
-    elimination = _eliminate(es, M, reference)
-    X = elimination.solve(-Wa, "BK")
-    W = sympy.Matrix(len(dependent), len(active), [
-        es.output(f"W_{p}_{a}", X[r, c]) for r, p in enumerate(dependent)
-        for c, a in enumerate(active)])
-    qp_active = [robot.joint(a).QP for a in active]
-    qp = {}
-    for r, p in enumerate(dependent):
-        qp[p] = es.output(_qp_name(robot, p, "QP"),
-                          sum((W[r, c] * qp_active[c] for c in range(len(active))),
-                              sympy.Integer(0)))
-    if accelerations:
-        psi = []
-        for k, kb in robot.loops:
-            root, a, b = loop_branches(robot, k, kb)
-            frames = list(a) + [f for f in b if f not in a]
-            state = LinkRecursion(es, robot, links=frames, root=root, qp=qp,
-                                  qdp={f: sympy.Integer(0) for f in frames},
-                                  names=Names.suffixed("R")).run()
-            diff = (sympy.Matrix.vstack(state[k].vp, state[k].wp)
-                    - sympy.Matrix.vstack(state[kb].vp, state[kb].wp))
-            psi.append(diff)
-        # the same rows as the velocity constraints (trivial rows are zero here too)
-        full: list[sympy.Expr] = []
-        for diff in psi:
-            full.extend(diff[r] for r in range(6))
-        b = sympy.Matrix([-full[kept[r]] for r in chosen])
-        x = elimination.solve(b, "BPK")
-        qdp_active = [robot.joint(a).QDP for a in active]
-        for r, p in enumerate(dependent):
-            es.output(_qp_name(robot, p, "QDP"),
-                      sum((W[r, c] * qdp_active[c] for c in range(len(active))),
-                          sympy.Integer(0)) + x[r, 0])
-    return es, W
+    return reference
+
+
+def _acceleration_terms(es: EquationSystem, robot: Robot, qp: dict[int, sympy.Expr],
+                        rows: Sequence[int]) -> list[sympy.Expr]:
+    """Ψ of the acceleration constraints: each loop's closure difference of (V̇, ω̇) at zero
+    joint accelerations, the velocities known, on the rows kept for the velocities."""
+    psi = []
+    for k, kb in robot.loops:
+        root, a, b = loop_branches(robot, k, kb)
+        frames = list(a) + [f for f in b if f not in a]
+        state = LinkRecursion(es, robot, links=frames, root=root, qp=qp,
+                              qdp={f: sympy.Integer(0) for f in frames},
+                              names=Names.suffixed("R")).run()
+        diff = (sympy.Matrix.vstack(state[k].vp, state[k].wp)
+                - sympy.Matrix.vstack(state[kb].vp, state[kb].wp))
+        psi.append(diff)
+    # the same rows as the velocity constraints (trivial rows are zero here too)
+    full: list[sympy.Expr] = []
+    for diff in psi:
+        full.extend(diff[r] for r in range(6))
+    return [full[r] for r in rows]
 
 
 def kinematic_constraints(robot: Robot) -> Model:

@@ -303,6 +303,7 @@ class LinkRecursion:
         counterpart have one non-zero component in the plane (a vertical first joint followed
         by two parallel ones: two sums fewer, the ``C(j+k)``, ``S(j+k)`` products included).
         """
+        # complexity: the conditions of the shortcut, one guard each, in the order above
         robot = self.robot
         frame = robot.frame(k)
         j = frame.ant

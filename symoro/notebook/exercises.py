@@ -97,6 +97,7 @@ def _normal(item: Any) -> Any:
 
 
 def _compare(answer: Any, expected: Any, tol: float) -> bool:
+    # complexity: one line per kind of expected answer, in the order they must be tried
     if answer is None or answer is Ellipsis:
         return False
     if isinstance(expected, (bool, np.bool_)):

@@ -39,27 +39,30 @@ from typing import Any, Callable, Mapping
 import ipywidgets as widgets
 import numpy as np
 
+from symoro import deprecation
 from symoro import models as registry
 from symoro import robots as samples
 from symoro.codegen.latex import latex_matrix
 from symoro.core.model import Model
 from symoro.identification import base_robot
 from symoro.io.expr import ExpressionError, parse_expression
-from symoro.models import MENUS, Option
-from symoro.models import ModelSpec as MenuEntry
+from symoro.models import MENUS, ModelSpec, Option
 from symoro.notebook.display import model_html, ops_text
 from symoro.robot import Robot
 
-__all__ = ["ModelMenu", "MenuEntry", "Option", "MENU", "LANGUAGES", "available_entries",
-           "parse_values"]
+__all__ = ["ModelMenu", "Option", "MENU", "available_entries", "parse_values"]
 
 #: The entries of the four menus of SYMORO+ (guide §5.4–5.8), in the original order: the
 #: models of :data:`symoro.models.MODELS` that have a menu entry.
-MENU: tuple[MenuEntry, ...] = registry.menu_entries()
+MENU: tuple[ModelSpec, ...] = registry.menu_entries()
 
-#: Printers: label -> (Model method, file extension), from :data:`symoro.models.LANGUAGES`.
-LANGUAGES: dict[str, tuple[str, str]] = {
-    lang.label: (lang.method, lang.extension) for lang in registry.LANGUAGES.values()}
+# one name for the registry's entry type, one table of languages: those of symoro.models
+__getattr__ = deprecation.module_getattr("symoro.notebook.menu", {
+    "MenuEntry": (lambda: ModelSpec, "symoro.models.ModelSpec"),
+    "LANGUAGES": (lambda: {lang.label: (lang.method, lang.extension)
+                           for lang in registry.LANGUAGES.values()},
+                  "symoro.models.LANGUAGES (by name; .label, .method, .extension)"),
+})
 
 _BY_LABEL = {lang.label: lang for lang in registry.LANGUAGES.values()}
 
@@ -68,7 +71,7 @@ _BY_LABEL = {lang.label: lang for lang in registry.LANGUAGES.values()}
 _VIA_BASE_ROBOT = "base inertial parameters"
 
 
-def _base_option(entry: MenuEntry) -> Option | None:
+def _base_option(entry: ModelSpec) -> Option | None:
     if entry.base is None:
         return None
     name = _VIA_BASE_ROBOT if entry.base == registry.BASE_ROBOT else entry.base
@@ -77,7 +80,7 @@ def _base_option(entry: MenuEntry) -> Option | None:
     return Option(name, "base inertial parameters", "bool", lambda robot: default)
 
 
-def available_entries(menu: str | None = None) -> list[MenuEntry]:
+def available_entries(menu: str | None = None) -> list[ModelSpec]:
     """The entries of ``menu`` (of every menu if None), in the menus' order."""
     return list(registry.menu_entries(menu))
 
@@ -212,7 +215,7 @@ class ModelMenu(widgets.VBox):
         self.numbers: np.ndarray | None = None  # the last evaluation
         self._pseudo_inverse = False  # the model shown is a non-square J, to invert numerically
         self._computed: tuple[Any, ...] | None = None  # the _choice() of the last compute
-        self._shown: MenuEntry | None = None  # the entry of the model shown
+        self._shown: ModelSpec | None = None  # the entry of the model shown
         self._options: dict[str, widgets.Widget] = {}
         menus = [m for m in MENUS if available_entries(m)]
         self._menu = widgets.ToggleButtons(options=menus, value=menus[0] if menus else None,
@@ -288,7 +291,7 @@ class ModelMenu(widgets.VBox):
         self._fill_options()
 
     def _fill_options(self) -> None:
-        entry: MenuEntry | None = self._entry.value
+        entry: ModelSpec | None = self._entry.value
         self._options = {}
         if entry is None:
             self._option_box.children = ()
@@ -340,7 +343,7 @@ class ModelMenu(widgets.VBox):
     # -- computing ---------------------------------------------------------------------
     def compute(self) -> Any:
         """Compute the chosen model for the current robot and show it."""
-        entry: MenuEntry | None = self._entry.value
+        entry: ModelSpec | None = self._entry.value
         if entry is None:
             self.ops_label.value = "<i>no model available in this menu yet</i>"
             return None
@@ -384,7 +387,7 @@ class ModelMenu(widgets.VBox):
         return result
 
     @staticmethod
-    def _non_square_jacobian(entry: MenuEntry, robot: Robot,
+    def _non_square_jacobian(entry: ModelSpec, robot: Robot,
                              options: Mapping[str, Any]) -> Model | None:
         """For the inverse Jacobian that failed, the Jacobian if it is not square."""
         if entry.name != "ijac":
@@ -396,7 +399,7 @@ class ModelMenu(widgets.VBox):
         rows, cols = jacobian.result.shape
         return jacobian if rows != cols else None
 
-    def _show_non_square(self, entry: MenuEntry, jacobian: Model) -> Model:
+    def _show_non_square(self, entry: ModelSpec, jacobian: Model) -> Model:
         """A non-square Jacobian has no inverse: say so in one line, show J, offer J⁺."""
         rows, cols = jacobian.result.shape
         self.model, self.result, self._shown = jacobian, jacobian, registry.model_spec("jac")
@@ -462,7 +465,7 @@ class ModelMenu(widgets.VBox):
 
     def code(self, language: str | None = None) -> str:
         """The code (or listing) of the model shown, in ``language`` (default: the one
-        chosen), one of the labels of :data:`LANGUAGES`."""
+        chosen), one of the labels of :data:`symoro.models.LANGUAGES`."""
         target = self.model if self.model is not None else self.result
         if target is None or self._shown is None:
             raise ValueError("no model computed yet: call compute()")

@@ -121,6 +121,18 @@ def plot_energy(t: Array, kinetic: Array | None = None, potential: Array | None 
 _PLANES = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
 
 
+def _grids(robot: Robot, joints: Sequence[str], ranges: Mapping[str, tuple[float, float]] | None,
+           samples: int) -> list[np.ndarray]:
+    """The values swept for each joint: its range, by default ±π (revolute), ±1 (prismatic)."""
+    kinds = {f.q.name: f.sigma for f in robot.frames if f.q is not None}
+    grids = []
+    for name in joints:
+        low, high = (ranges or {}).get(name, (-np.pi, np.pi) if kinds.get(name) == 0
+                                       else (-1.0, 1.0))
+        grids.append(np.linspace(low, high, samples))
+    return grids
+
+
 def plot_workspace(robot: Robot, values: Mapping[str, float] | None = None,
                    joints: Sequence[str] | None = None, *, frame: int | None = None,
                    plane: str = "xz", q: Mapping[str, float] | None = None,
@@ -150,13 +162,7 @@ def plot_workspace(robot: Robot, values: Mapping[str, float] | None = None,
     frame = frame if frame is not None else robot.terminal_frames[0]
     if plane not in _PLANES:
         raise ValueError(f"plane must be one of {', '.join(_PLANES)}, got {plane!r}")
-    kinds = {f.q.name: f.sigma for f in robot.frames if f.q is not None}
-    grids = []
-    for name in joints:
-        low, high = (ranges or {}).get(name, (-np.pi, np.pi) if kinds.get(name) == 0
-                                       else (-1.0, 1.0))
-        grids.append(np.linspace(low, high, samples))
-    A, B = np.meshgrid(*grids, indexing="ij")
+    A, B = np.meshgrid(*_grids(robot, joints, ranges, samples), indexing="ij")
     values_q: dict[str, float | np.ndarray] = {n: 0.0 for n in kin.joint_names}
     values_q.update(q or {})
     values_q[joints[0]], values_q[joints[1]] = A.ravel(), B.ravel()

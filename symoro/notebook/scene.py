@@ -60,7 +60,7 @@ from symoro.io.urdf import UrdfError, UrdfVisual, resolve_mesh
 from symoro.io.urdf_mdh import UrdfMapping, UrdfWarning
 from symoro.notebook.stl import StlError, stl_triangles, stl_with_normals
 from symoro.numeric.kinematics import FrameKinematics
-from symoro.robot import TRANSFORM_FIELDS, Robot
+from symoro.robot import TRANSFORM_FIELDS, Frame, Robot
 from symoro.runtime.values import MissingValueError, number
 
 __all__ = ["RobotScene", "SceneRecorder", "ViewerError", "FrameVisual", "frame_geometry",
@@ -627,22 +627,29 @@ class RobotScene:
         _segment(ax, _point(base, [0, 0, -0.08 * s]), base[:3, 3], BASE_COLOR, 14)
         _triad(ax, base, s)
         for frame in self.robot.frames:
-            M, ant = T[f"frames/{frame.j}"], T[f"frames/{frame.ant}"]
-            points = [_point(ant, p) for p in self._link_points(frame.j)]
-            if frame.sigma == 1:  # the moving part of r: along -z of frame j, scaled by r
-                points += [_point(M, [0, 0, -T[f"frames/{frame.j}/rlink"][2, 2]]), M[:3, 3]]
-            for a, b in zip(points[:-1], points[1:], strict=True):
-                if np.linalg.norm(b - a) > 1e-9:
-                    _segment(ax, a, b, LINK_COLOR, 3.0)
-            color = (FIXED_COLOR if frame.sigma == 2 else
-                     ACTIVE_COLOR if frame.mu == 1 else PASSIVE_COLOR)
-            if frame.sigma == 2:
-                ax.plot(*M[:3, 3:4], "o", color=f"#{color:06x}", ms=5)
-            else:  # revolute: a thick short bar along z; prismatic: a longer, thinner one
-                half = (0.45 if frame.sigma == 0 else 0.55) * s
-                _segment(ax, _point(M, [0, 0, -half]), _point(M, [0, 0, half]), color,
-                         8 if frame.sigma == 0 else 6)
-            _triad(ax, M, (0.7 if frame.j > self.robot.nj else 1.0) * s)
+            self._plot_frame(ax, T, frame)
+
+    def _plot_frame(self, ax: Any, T: Mapping[str, np.ndarray], frame: Frame) -> None:
+        """Link j from its antecedent's frame, its joint (a bar along z, a dot if fixed) and
+        its triad."""
+        assert self.robot is not None
+        s = self.scale
+        M, ant = T[f"frames/{frame.j}"], T[f"frames/{frame.ant}"]
+        points = [_point(ant, p) for p in self._link_points(frame.j)]
+        if frame.sigma == 1:  # the moving part of r: along -z of frame j, scaled by r
+            points += [_point(M, [0, 0, -T[f"frames/{frame.j}/rlink"][2, 2]]), M[:3, 3]]
+        for a, b in zip(points[:-1], points[1:], strict=True):
+            if np.linalg.norm(b - a) > 1e-9:
+                _segment(ax, a, b, LINK_COLOR, 3.0)
+        color = (FIXED_COLOR if frame.sigma == 2 else
+                 ACTIVE_COLOR if frame.mu == 1 else PASSIVE_COLOR)
+        if frame.sigma == 2:
+            ax.plot(*M[:3, 3:4], "o", color=f"#{color:06x}", ms=5)
+        else:  # revolute: a thick short bar along z; prismatic: a longer, thinner one
+            half = (0.45 if frame.sigma == 0 else 0.55) * s
+            _segment(ax, _point(M, [0, 0, -half]), _point(M, [0, 0, half]), color,
+                     8 if frame.sigma == 0 else 6)
+        _triad(ax, M, (0.7 if frame.j > self.robot.nj else 1.0) * s)
 
     def _plot_meshes(self, ax: Any, T: Mapping[str, np.ndarray]) -> None:
         """The STL meshes of the URDF visuals, shaded by their facing of the camera.

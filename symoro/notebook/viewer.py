@@ -79,8 +79,12 @@ REVOLUTE_STEP = 0.001  # rad: finer than a degree, and 0.5 rad stays 0.5 rad on 
 _MESH_OPTIONS = ("frames only", "meshes")  # the toggle's labels: False, True
 
 
-class MissingValuesError(ViewerError):
+class MissingValuesError(ViewerError, MissingValueError):
     """Numbers are missing for symbols of the geometric table: one message naming them all.
+
+    A :class:`~symoro.runtime.values.MissingValueError` too, the one exception for a missing
+    number (``except MissingValueError`` catches it as it catches the models' own), and a
+    :class:`ViewerError`, as every failure of the viewer.
 
     In IPython the error shows as its message alone, without a traceback (the user's fix is
     in the message, not in symoro's code): ``_render_traceback_`` is IPython's hook for that.

@@ -29,7 +29,7 @@ Examples
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Iterable, Literal, Mapping
+from typing import TYPE_CHECKING, Any, Iterable, Literal, Mapping, Sequence
 
 import numpy as np
 import sympy
@@ -44,6 +44,20 @@ if TYPE_CHECKING:
 __all__ = ["ResultFunction"]
 
 _OUTPUT, _CONSTANT, _INPUT, _EXPRESSION = range(4)
+
+
+def _variables(inputs: Sequence[str], given: Mapping[str, Any],
+               variables: Iterable[str] | None, where: str) -> tuple[str, ...]:
+    """The inputs given at each call: ``variables``, or those without a constant value;
+    :class:`MissingValueError` for an input that is neither."""
+    if variables is None:
+        return tuple(n for n in inputs if n not in given)
+    wanted = set(variables)
+    missing = [n for n in inputs if n not in wanted and n not in given]
+    if missing:
+        raise MissingValueError(f"{where}: no numeric value for {', '.join(missing)} (pass "
+                                "values={...}, e.g. symoro.robots.values(name))")
+    return tuple(n for n in inputs if n in wanted)
 
 
 class ResultFunction:
@@ -89,16 +103,7 @@ class ResultFunction:
         self.compiled = _compiled(model, backend)
         given = names_to_values(constants)
         inputs = self.compiled.inputs
-        if variables is None:
-            self.variables = tuple(n for n in inputs if n not in given)
-        else:
-            wanted = set(variables)
-            self.variables = tuple(n for n in inputs if n in wanted)
-            missing = [n for n in inputs if n not in wanted and n not in given]
-            if missing:
-                raise MissingValueError(f"{self.where}: no numeric value for "
-                                        f"{', '.join(missing)} (pass values={{...}}, e.g. "
-                                        "symoro.robots.values(name))")
+        self.variables = _variables(inputs, given, variables, self.where)
         self.constants = {n: given[n] for n in inputs if n not in self.variables}
         arguments = self.compiled.arguments
         self._bound = {arguments[n]: as_input(v) for n, v in self.constants.items()}

@@ -21,6 +21,7 @@ import symoro as sm
 from symoro.notebook.scene import X_COLOR, Y_COLOR, Z_COLOR, missing_symbols
 from symoro.notebook.server import MeshcatServer, jupyter_base_url, viewer_url
 from symoro.notebook.viewer import REVOLUTE_STEP, MissingValuesError, RobotViewer, ViewerError
+from symoro.runtime import MissingValueError
 
 
 def _rgb(png: bytes) -> np.ndarray:
@@ -120,6 +121,7 @@ def test_missing_values_are_named_in_one_message_without_traceback():
         RobotViewer(sm.robots.load("rx90"))
     error = caught.value
     assert isinstance(error, ViewerError) and error.lengths == ["D3", "RL4"]
+    assert isinstance(error, MissingValueError)  # the one exception for a missing number
     assert "D3, RL4" in str(error) and "default_length=1.0" in str(error)
     rendered = error._render_traceback_()  # IPython shows this instead of a traceback
     assert len(rendered) == 1 and "D3, RL4" in rendered[0] and "File" not in rendered[0]
