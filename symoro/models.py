@@ -142,6 +142,15 @@ class ModelSpec:
     returns_model : bool
         The function returns a :class:`~symoro.core.model.Model` (else a report with
         ``to_text``/``to_latex``, like :class:`~symoro.identification.BaseParameters`).
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> spec = model_spec("idm")
+    >>> spec.function, spec.menu, spec.base
+    ('idm', 'Dynamic', 'base')
+    >>> [option.name for option in spec.options if option.applies(sm.robots.load("satellite"))]
+    ['tree', 'world']
     """
 
     name: str

@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 # Names still without an example: this list only shrinks.  The test fails when a name here has
 # got its example (remove it) or when a public name not here has none (write one).
 PENDING: set[str] = {
-    "symoro.cli.ModelEntry", "symoro.cli.build_model", "symoro.cli.load_robot",
+    "symoro.cli.build_model", "symoro.cli.load_robot",
     "symoro.codegen.names", "symoro.identification.Identification",
     "symoro.identification.NumericBaseParameters", "symoro.identification.RegressorModel",
     "symoro.identification.Step", "symoro.identification.base_robot",
