@@ -28,7 +28,7 @@ joints carry no link; their friction is not modelled.
 Examples
 --------
 >>> import symoro as sm
->>> model = sm.closed_loop_idm(sm.robots.load("sr400"))
+>>> model = closed_loop_idm(sm.robots.load("sr400"))
 >>> [s.name for s in model.outputs]
 ['GAM1', 'GAM2', 'GAM4', 'GAM5', 'GAM6', 'GAM7']
 >>> {"QDP3", "GAM3"} & {s.name for s in model.inputs}
@@ -161,7 +161,7 @@ def closed_loop_idm(robot: Robot) -> Model:
     Examples
     --------
     >>> import symoro as sm
-    >>> sm.closed_loop_idm(sm.robots.load("sr400")).result.shape
+    >>> closed_loop_idm(sm.robots.load("sr400")).result.shape
     (6, 1)
     """
     check_fixed_base(robot, "closed_loop_idm")

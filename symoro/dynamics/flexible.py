@@ -31,7 +31,7 @@ Examples
 >>> import symoro as sm
 >>> K2 = sympy.Symbol("K2", real=True)
 >>> robot = sm.Robot.serial(2, d=[0, 1]).replace_joint(2, eta=1, k=K2)
->>> model = sm.flexible_idm(robot)
+>>> model = flexible_idm(robot)
 >>> [s.name for s in model.outputs]          # Γ of the rigid joint, q̈ of the elastic one
 ['GAM1', 'QDP2']
 >>> {"QDP1", "K2", "th2"} <= {s.name for s in model.inputs}
@@ -128,7 +128,7 @@ def flexible_idm(robot: Robot, *, reference: bool = False, world: bool = True) -
     Examples
     --------
     >>> import symoro as sm
-    >>> model = sm.flexible_idm(sm.robots.load("highspeed"))
+    >>> model = flexible_idm(sm.robots.load("highspeed"))
     >>> [s.name for s in model.outputs][:6]
     ['QDP1', 'QDP2', 'QDP3', 'QDP4', 'GAM5', 'QDP6']
     """
@@ -150,7 +150,7 @@ def flexible_ddm(robot: Robot, *, reference: bool = False, world: bool = True) -
     Examples
     --------
     >>> import symoro as sm
-    >>> model = sm.flexible_ddm(sm.robots.load("highspeed"))
+    >>> model = flexible_ddm(sm.robots.load("highspeed"))
     >>> sorted(s.name for s in model.inputs if s.name.startswith("GAM"))
     ['GAM5', 'GAM9']
     """

@@ -30,7 +30,7 @@ environment: a thrust on the base is their opposite).
 Examples
 --------
 >>> import symoro as sm
->>> model = sm.floating_idm(sm.robots.load("satellite"))
+>>> model = floating_idm(sm.robots.load("satellite"))
 >>> [s.name for s in model.outputs][:7]
 ['VPB1', 'VPB2', 'VPB3', 'WPB1', 'WPB2', 'WPB3', 'GAM1']
 >>> "VPX" in {s.name for s in model.inputs}       # the base acceleration is the unknown
@@ -90,7 +90,7 @@ def floating_idm(robot: Robot, *, world: bool = True) -> Model:
     --------
     >>> import symoro as sm
     >>> robot = sm.robots.load("satellite")
-    >>> model = sm.floating_idm(robot.subs(sm.robots.values("satellite")), world=False)
+    >>> model = floating_idm(robot.subs(sm.robots.values("satellite")), world=False)
     >>> values = {s.name: 0.0 for s in model.inputs}
     >>> float(model.evaluate(values)["VPB1"])      # at rest, in orbit: no motion
     0.0
@@ -119,7 +119,7 @@ def floating_ddm(robot: Robot, *, world: bool = True) -> Model:
     Examples
     --------
     >>> import symoro as sm
-    >>> model = sm.floating_ddm(sm.robots.load("satellite"))
+    >>> model = floating_ddm(sm.robots.load("satellite"))
     >>> [s.name for s in model.outputs][6:8]
     ['QDP1', 'QDP2']
     """
@@ -154,7 +154,7 @@ def base_wrench(robot: Robot) -> Model:
     --------
     >>> import symoro as sm
     >>> robot = sm.robots.load("satellite").subs({"G1": 0, "G2": 0, "G3": -9.81})
-    >>> model = sm.base_wrench(robot)
+    >>> model = base_wrench(robot)
     >>> values = {s.name: 0.0 for s in model.inputs} | {"M0": 1.0}
     >>> round(float(model.evaluate(values)["FB3"]), 2)    # a base of 1 kg held still
     9.81
@@ -183,7 +183,7 @@ def floating_inertia_matrix(robot: Robot) -> Model:
     Examples
     --------
     >>> import symoro as sm
-    >>> sm.floating_inertia_matrix(sm.robots.load("satellite")).result.shape
+    >>> floating_inertia_matrix(sm.robots.load("satellite")).result.shape
     (8, 8)
     """
     _moving(robot, "floating_inertia_matrix")
@@ -203,7 +203,7 @@ def floating_ccg(robot: Robot) -> Model:
     Examples
     --------
     >>> import symoro as sm
-    >>> [s.name for s in sm.floating_ccg(sm.robots.load("mobile")).outputs][:3]
+    >>> [s.name for s in floating_ccg(sm.robots.load("mobile")).outputs][:3]
     ['HB1', 'HB2', 'HB6']
     """
     _moving(robot, "floating_ccg")

@@ -99,7 +99,7 @@ def mobile_idm(robot: Robot) -> Model:
     Examples
     --------
     >>> import symoro as sm
-    >>> sm.mobile_idm(sm.robots.load("mobile")).outputs[:2]
+    >>> mobile_idm(sm.robots.load("mobile")).outputs[:2]
     (GAM2, GAM3)
     """
     names = [indexed_name("GAM", a, wide=robot.wide) for a in robot.active_joints]
@@ -124,7 +124,7 @@ def mobile_inertia_matrix(robot: Robot) -> Model:
     Examples
     --------
     >>> import symoro as sm
-    >>> sm.mobile_inertia_matrix(sm.robots.load("mobile")).result.shape
+    >>> mobile_inertia_matrix(sm.robots.load("mobile")).result.shape
     (2, 2)
     """
     active = robot.active_joints
@@ -146,7 +146,7 @@ def mobile_ccg(robot: Robot) -> Model:
     Examples
     --------
     >>> import symoro as sm
-    >>> [s.name for s in sm.mobile_ccg(sm.robots.load("mobile")).outputs]
+    >>> [s.name for s in mobile_ccg(sm.robots.load("mobile")).outputs]
     ['H2', 'H3']
     """
     names = [indexed_name("H", a, wide=robot.wide) for a in robot.active_joints]
@@ -169,7 +169,7 @@ def mobile_ddm(robot: Robot) -> Model:
     Examples
     --------
     >>> import symoro as sm
-    >>> [s.name for s in sm.mobile_ddm(sm.robots.load("mobile")).outputs]
+    >>> [s.name for s in mobile_ddm(sm.robots.load("mobile")).outputs]
     ['QDP2', 'QDP3']
     """
     active = list(robot.active_joints)
