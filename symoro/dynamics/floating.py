@@ -48,7 +48,7 @@ from symoro.dynamics.flexible import elastic_torques, flexible_joints
 from symoro.dynamics.inertia import inertia_entries
 from symoro.dynamics.newton_euler import NewtonEuler
 from symoro.kinematics.recursion import base_state
-from symoro.kinematics.tree import base_coordinates
+from symoro.kinematics.tree import base_coordinates, check_base
 from symoro.robot import Robot, indexed_name
 
 __all__ = ["floating_idm", "floating_ddm", "base_wrench", "floating_inertia_matrix",
@@ -56,15 +56,6 @@ __all__ = ["floating_idm", "floating_ddm", "base_wrench", "floating_inertia_matr
 
 #: Names of the wrench on the base: force ``FB1..3`` and moment about O0 ``NB1..3``.
 BASE_WRENCH = ("FB1", "FB2", "FB3", "NB1", "NB2", "NB3")
-
-
-def _check(robot: Robot, what: str) -> None:
-    if not robot.is_floating:
-        raise ValueError(f"{robot.name}: {what} is the model of a floating base "
-                         f"(is_floating = 1)")
-    if robot.n_loops:
-        raise ValueError(f"{robot.name}: {what}: closed loops on a floating base are not "
-                         f"modelled")
 
 
 def floating_idm(robot: Robot, *, world: bool = True) -> Model:
@@ -95,7 +86,7 @@ def floating_idm(robot: Robot, *, world: bool = True) -> Model:
     >>> float(model.evaluate(values)["VPB1"])      # at rest, in orbit: no motion
     0.0
     """
-    _check(robot, "floating_idm")
+    check_base(robot, "floating_idm", "floating")
     flexible = set(flexible_joints(robot))
     known = {j: robot.joint(j).QDP for j in robot.moving_joints if j not in flexible}
     return three_step_model(robot, "idm", f"Inverse dynamic model of {robot.name} on its "
@@ -123,18 +114,10 @@ def floating_ddm(robot: Robot, *, world: bool = True) -> Model:
     >>> [s.name for s in model.outputs][6:8]
     ['QDP1', 'QDP2']
     """
-    _check(robot, "floating_ddm")
+    check_base(robot, "floating_ddm", "floating")
     return three_step_model(robot, "ddm", f"Direct dynamic model of {robot.name} on its "
                             f"floating base", known={}, torques=elastic_torques(robot),
                             floating=True, world=world)
-
-
-def _moving(robot: Robot, what: str) -> None:
-    if not robot.has_moving_base:
-        raise ValueError(f"{robot.name}: {what} is the model of a floating or mobile base")
-    if robot.n_loops:
-        raise ValueError(f"{robot.name}: {what}: closed loops on a moving base are not "
-                         f"modelled")
 
 
 def base_wrench(robot: Robot) -> Model:
@@ -159,7 +142,7 @@ def base_wrench(robot: Robot) -> Model:
     >>> round(float(model.evaluate(values)["FB3"]), 2)    # a base of 1 kg held still
     9.81
     """
-    _moving(robot, "base_wrench")
+    check_base(robot, "base_wrench", "moving")
     names = (*BASE_WRENCH, *(indexed_name("GAM", j, wide=robot.wide)
                              for j in robot.moving_joints))
     es = new_system(robot, outputs=names)
@@ -186,7 +169,7 @@ def floating_inertia_matrix(robot: Robot) -> Model:
     >>> floating_inertia_matrix(sm.robots.load("satellite")).result.shape
     (8, 8)
     """
-    _moving(robot, "floating_inertia_matrix")
+    check_base(robot, "floating_inertia_matrix", "moving")
     coordinates = base_coordinates(robot)
     es = new_system(robot)
     A = inertia_entries(es, robot, root=coordinates)
@@ -206,7 +189,7 @@ def floating_ccg(robot: Robot) -> Model:
     >>> [s.name for s in floating_ccg(sm.robots.load("mobile")).outputs][:3]
     ['HB1', 'HB2', 'HB6']
     """
-    _moving(robot, "floating_ccg")
+    check_base(robot, "floating_ccg", "moving")
     coordinates = base_coordinates(robot)
     names = (*(f"HB{c + 1}" for c in coordinates),
              *(indexed_name("H", j, wide=robot.wide) for j in robot.moving_joints))

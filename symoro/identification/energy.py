@@ -1,18 +1,9 @@
 """The energy identification model: ``H = E + U = h(q, q̇) K`` (guide §3.6.3.2, §5.8.2).
 
-The total energy of the robot is linear in the inertial parameters (guide eq. 3.68).  The
-coefficient of each parameter of link j is (guide eqs. 3.72–3.74), with ``jωj = (ω1, ω2, ω3)``,
-``jVj = (V1, V2, V3)`` the velocity of Oj, ``jg = jR0 g`` and ``0Pj`` the position of Oj::
-
-    hXX = ω1²/2   hXY = ω1 ω2   hXZ = ω1 ω3   hYY = ω2²/2   hYZ = ω2 ω3   hZZ = ω3²/2
-    hMX = ω3 V2 − ω2 V3 − g1     hMY = ω1 V3 − ω3 V1 − g2     hMZ = ω2 V1 − ω1 V2 − g3
-    hM  = jVjᵀ jVj / 2 − gᵀ 0Pj  hIA = q̇j²/2
-
-The velocities come from the one forward recursion (:mod:`symoro.kinematics.recursion`);
-``jg`` from the same recursion with the joints still and ``g`` as the base's "angular
-velocity" (a vector carried from frame to frame by the rotations only); the height
-``gᵀ 0Pj = gᵀ 0Pi + ig · iPj`` link after link.  Each coefficient is an output ``H{param}``
-(SYMORO+'s ``HKi``), in customised form.
+The energy is linear in the inertial parameters (guide eq. 3.68); the coefficient of each
+parameter (guide eqs. 3.72–3.74) is written by
+``symoro.parameters.energy.energy_coefficients``, whose docstring lists them.  Each
+coefficient is an output ``H{param}`` (SYMORO+'s ``HKi``), in customised form.
 
 Between two instants (guide eq. 3.109, 3.112)::
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from symoro.robot import Robot
 
-__all__ = ["tree_links", "tree_children", "base_coordinates", "BASE_COORDINATES"]
+__all__ = ["tree_links", "tree_children", "base_coordinates", "check_base", "BASE_COORDINATES"]
 
 #: The six coordinates of a moving base: the velocity of O0 then ω0, in frame 0.
 BASE_COORDINATES = ("vx", "vy", "vz", "wx", "wy", "wz")
@@ -49,6 +49,35 @@ def tree_children(robot: Robot, j: int) -> tuple[int, ...]:
     (3,)
     """
     return tuple(k for k in robot.children(j) if k <= robot.nl)
+
+
+#: The bases a model of a moving base is for: (what the model is for, the base in a message).
+_BASES = {"floating": ("floating base (is_floating = 1)", "floating"),
+          "mobile": ("wheeled mobile robot (is_mobile = 1)", "mobile"),
+          "moving": ("floating or mobile base", "moving")}
+
+
+def check_base(robot: Robot, what: str, base: str) -> None:
+    """Refuse, naming the model ``what``, a robot without the ``base`` it is for
+    (``"floating"``, ``"mobile"`` or ``"moving"``: either) or with closed loops on it.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> check_base(sm.robots.load("satellite"), "floating_idm", "floating")
+    >>> check_base(sm.robots.load("rx90"), "floating_idm", "floating")
+    Traceback (most recent call last):
+    ...
+    ValueError: RX90: floating_idm is the model of a floating base (is_floating = 1)
+    """
+    model_of, noun = _BASES[base]
+    has = {"floating": robot.is_floating, "mobile": robot.is_mobile,
+           "moving": robot.has_moving_base}[base]
+    if not has:
+        raise ValueError(f"{robot.name}: {what} is the model of a {model_of}")
+    if robot.n_loops:
+        raise ValueError(f"{robot.name}: {what}: closed loops on a {noun} base are not "
+                         f"modelled")
 
 
 def base_coordinates(robot: Robot) -> tuple[int, ...]:

@@ -66,7 +66,7 @@ from symoro.core.frames import FrameGeometry, axis_rotation, cross
 from symoro.core.linear import solve_symmetric
 from symoro.core.model import Model
 from symoro.core.reference import ReferencePoint
-from symoro.kinematics.tree import base_coordinates, tree_children
+from symoro.kinematics.tree import base_coordinates, check_base, tree_children
 from symoro.robot import Robot, indexed_name
 
 __all__ = ["Wheel", "wheels", "ground_height", "MobileKinematics", "mobile_system",
@@ -87,17 +87,8 @@ class Wheel:
 
 
 def _check_mobile(robot: Robot, what: str) -> None:
-    if not robot.is_mobile:
-        raise ValueError(f"{robot.name}: {what} is the model of a wheeled mobile robot "
-                         f"(is_mobile = 1)")
-    if robot.n_loops:
-        raise ValueError(f"{robot.name}: {what}: closed loops on a mobile base are not "
-                         f"modelled")
+    check_base(robot, what, "mobile")
     base_coordinates(robot)
-    for value in (robot.V0[0], robot.V0[1], robot.W0[2]):
-        if not isinstance(value, sympy.Symbol):
-            raise ValueError(f"{robot.name}: the planar velocity of a mobile base must be "
-                             f"symbols (V0 = (VX, VY, 0), W0 = (0, 0, WZ)), got {value}")
 
 
 def ground_height(robot: Robot) -> sympy.Expr:
