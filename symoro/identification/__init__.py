@@ -1,6 +1,8 @@
 """Identification of the dynamic parameters (guide §3.5.2, §3.6.3, §4.5, Appendices 4.3, 4.5).
 
-- :func:`base_parameters` — the base inertial parameters by the symbolic method;
+- :func:`base_parameters` — the base inertial parameters by the symbolic method (it lives
+  in :mod:`symoro.parameters`, below the models that use it; here for the readers of the
+  guide's chapter);
 - :func:`numeric_base_parameters` — the base parameters by QR of the regressor;
 - :func:`dim` — the dynamic identification model Γ = W(q, q̇, q̈) χ;
 - :func:`energy_model` — the energy identification model H = h(q, q̇) χ;

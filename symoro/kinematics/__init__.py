@@ -1,7 +1,12 @@
 """Kinematic models (guide §2.4–2.7): Jacobians, link velocities and accelerations, J̇q̇,
 and the kinematic constraint equations of closed loops.
 
-Every model is a function ``robot -> Model``:
+Every model is a function ``robot -> Model``.  The frames are named as in the guide, the
+same way in every function: ``n`` is the frame whose motion is wanted, ``i`` the frame the
+result is expressed in, ``j`` the intermediate frame of a Jacobian (``jacobian(robot, n, i,
+j)`` is iJn,j, guide eq. 2.23); in :func:`symoro.transform` ``(i, j)`` is iTj, the pose of
+frame j expressed in frame i.  So ``i`` is always the frame of the result.
+
 
 - :func:`jacobian` — iJn,j [jac]; :func:`jacobian_determinant` [det] in factored form,
   :func:`singularities` (its factors), :func:`inverse_jacobian` (the menu's
