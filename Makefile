@@ -18,13 +18,15 @@ lab: $(STAMP)
 
 # pytest on tests/ and the doctests of symoro/, the generated-code compile tests, the
 # tutorial notebooks under nbval, and the JupyterLab browser test (skipped without Chromium
-# unless SYMORO_REQUIRE_BROWSER=1).
+# unless SYMORO_REQUIRE_BROWSER=1); then the API reference and the release files (sdist and
+# wheel, checked by twine).
 test: lint
 	$(BIN)/python -m pytest tests -n 2
 	$(BIN)/python -m pytest --doctest-modules symoro -n 2
 	$(BIN)/python -m pytest --nbval notebooks --nbval-current-env -n 2 --dist loadfile \
 		--nbval-sanitize-with notebooks/nbval_sanitize.cfg -p no:cacheprovider -o addopts=""
 	$(MAKE) docs
+	$(MAKE) dist
 
 # ruff (pyflakes, pycodestyle, isort, bugbear, mccabe <= 12), mypy (strict on the core,
 # the file formats and the robot description) and import-linter (the layers of pyproject.toml).
