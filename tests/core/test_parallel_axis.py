@@ -22,11 +22,16 @@ def test_the_transfer_is_the_guides_equation_3_12():
 
 
 def test_the_urdf_mapping_and_the_pinocchio_twin_call_it():
-    from symoro.interop import pinocchio
-    from symoro.io import urdf_mdh
+    """The URDF reader (its inertials), the URDF writer and the Pinocchio twin transfer an
+    inertia through core.parallel_axis; no module of the URDF mapping writes it again."""
+    from pathlib import Path
 
-    for module in (urdf_mdh, pinocchio):
-        source = inspect.getsource(module)
-        assert "np.outer" not in source, module.__name__
-        assert "parallel_axis" in source, module.__name__
+    from symoro.interop import pinocchio
+    from symoro.io import urdf_inertials, urdf_write
+
+    for module in (urdf_inertials, urdf_write, pinocchio):
+        assert "parallel_axis" in inspect.getsource(module), module.__name__
+    io = Path(urdf_write.__file__).parent
+    for path in [*io.glob("urdf*.py"), Path(pinocchio.__file__)]:
+        assert "np.outer" not in path.read_text(encoding="utf-8"), path.name
     assert "np.outer" in inspect.getsource(parallel_axis)
