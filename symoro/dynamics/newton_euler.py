@@ -278,7 +278,7 @@ class NewtonEuler:
     def _reaction(self, j: int, fdi: dict[int, sympy.Matrix], ndi: dict[int, sympy.Matrix],
                   ) -> tuple[sympy.Matrix, sympy.Matrix, sympy.Matrix]:
         """``jfj``, ``jnj`` named ``Ej``, ``Nj`` (eqs. 4.7–4.9), and the plane part of the
-        moments of parallel children still to be rotated (see :meth:`_moment_to_parent`)."""
+        moments of parallel children still to be rotated (see ``_moment_to_parent``)."""
         es, robot = self.es, self.robot
         link, state = robot.link(j), self.state[j]
         f = self.F[j]

@@ -1,10 +1,10 @@
 """Placing the MDH frames on a URDF tree (guide §1.3–1.4).
 
-Each moving joint's axis is a line of the world at q = 0 (:func:`_axis_lines`, a prismatic
+Each moving joint's axis is a line of the world at q = 0 (``_axis_lines``, a prismatic
 axis moved to cut its antecedent's); frame by frame from the base, xj is laid along the
 common normal of zj and its first successor's axis and the constants γ, b, α, d, θ, r are
-read off (:func:`_place_frames`, guide §1.4, fig. 1.4); the welded links become fixed frames
-(:func:`_frame_placements`).  :func:`_geometry` turns the constants into the columns of the
+read off (``_place_frames``, guide §1.4, fig. 1.4); the welded links become fixed frames
+(``_frame_placements``).  ``_geometry`` turns the constants into the columns of the
 geometric table.  What :mod:`symoro.io.urdf_mdh` says of the frames is done here.
 
 Examples

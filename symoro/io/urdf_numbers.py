@@ -4,7 +4,7 @@ A URDF gives floating-point lengths and angles; the customised models (guide §1
 frames, §3.5.2 for the parameters) lose the terms they should only when zeros are exact
 zeros and right angles exact ``pi/2``.  Lengths and angles keep 12 decimals, dynamic
 parameters 12 digits of their link's largest; ``symbolic=True`` names each non-zero number
-(:class:`_Numbers`).  Private helpers of :mod:`symoro.io.urdf_mdh` and its writer.
+(``_Numbers``).  Private helpers of :mod:`symoro.io.urdf_mdh` and its writer.
 
 Examples
 --------

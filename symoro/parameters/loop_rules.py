@@ -92,7 +92,7 @@ def _linear_equations(robot: Robot, equations: Sequence[tuple[sympy.Symbol, symp
                       active: Mapping[sympy.Symbol, int]
                       ) -> tuple[dict[sympy.Symbol, sympy.Expr], dict[sympy.Symbol, sympy.Expr],
                                  dict[int, dict[int, sympy.Expr]]] | None:
-    """The angles, velocities and coefficients of :class:`_Loops` from the loops' solution
+    """The angles, velocities and coefficients of ``_Loops`` from the loops' solution
     ``qp = f(qa)``, or None when a passive joint is prismatic or not linear in the active
     angles ``active`` (symbol -> joint)."""
     by_symbol = {robot.frame(j).q: j for j in robot.passive_joints}

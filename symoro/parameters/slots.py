@@ -2,7 +2,7 @@
 
 Every rule of :mod:`symoro.parameters.base` is a regrouping: some parameters of a link are
 emptied into others, of the same link or of its antecedent, with coefficients that depend on
-the geometry only (guide §3.5.2.3, §4.5.3).  :class:`_Slots` holds, for each slot ``(j,
+the geometry only (guide §3.5.2.3, §4.5.3).  ``_Slots`` holds, for each slot ``(j,
 field)``, the grouped parameter multiplying the energy function of that slot, and records
 each regrouping as a :class:`~symoro.parameters.report.Step`.
 
