@@ -13,8 +13,12 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[notebook,test,robots,docs]"
 	touch $(STAMP)
 
+# Jupyter refuses to run as root without --allow-root (Docker, Colab and many lab images run
+# as root): given when make runs as root.
+ROOT_ARGS := $(if $(filter 0,$(shell id -u)),--allow-root)
+
 lab: $(STAMP)
-	$(BIN)/jupyter lab notebooks/ $(LAB_ARGS)
+	$(BIN)/jupyter lab notebooks/ $(ROOT_ARGS) $(LAB_ARGS)
 
 # pytest on tests/ and the doctests of symoro/, the generated-code compile tests, the
 # tutorial notebooks under nbval, and the JupyterLab browser test (skipped without Chromium

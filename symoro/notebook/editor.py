@@ -232,8 +232,7 @@ class RobotEditor(widgets.VBox):
         except (ParError, OSError) as exc:
             self.report(str(exc))
             return
-        self.robot = robot
-        self._tabs.selected_index = 0  # a new robot is shown from its geometric table
+        self._show_robot(robot)
 
     def save(self, path: str | Path) -> None:
         """Write the current robot to a ``.par`` file."""
@@ -264,7 +263,16 @@ class RobotEditor(widgets.VBox):
         except ParError as exc:
             self.report(str(exc))
             return
-        self.robot = robot
+        self._show_robot(robot)
+
+    def _show_robot(self, robot: Robot) -> None:
+        """A robot read from a file, shown from its geometric table.  The same robot read
+        again (to undo the edits) rebuilds the tables: the trait does not fire for an equal
+        value, and the invalid cells and their messages must go."""
+        if robot == self.robot:
+            self._build_tables(robot)
+        else:
+            self.robot = robot
         self._tabs.selected_index = 0
 
     def _refresh_download(self) -> None:

@@ -89,6 +89,9 @@ def _languages() -> list[str]:
     return [lang.label for lang in registry.LANGUAGES.values()]
 
 
+#: The numeric panel's placeholder before a model is computed (then: the model's inputs).
+_PLACEHOLDER = "name = value, one per input; commas, semicolons or lines (th1 = pi/4)"
+
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
@@ -235,8 +238,10 @@ class ModelMenu(widgets.VBox):
         self.code_view = widgets.HTML(layout=widgets.Layout(max_height="260px",
                                                             overflow="auto"))
         self._download = widgets.HTML()
+        self._wanted_language = self._language.value  # what the user chose last
+        self._offering = False  # the menu, not the user, is changing the languages
         self.values_text = widgets.Textarea(
-            placeholder="th1 = 0.1, th2 = pi/4  (name = value; commas, semicolons or lines)",
+            placeholder=_PLACEHOLDER,
             layout=widgets.Layout(width="520px", height="56px"))
         self._use_set = widgets.Checkbox(value=True, indent=False,
                                          description="and the robot's parameter set")
@@ -251,7 +256,7 @@ class ModelMenu(widgets.VBox):
         numeric.add_class("symoro-numeric-panel")
         self._menu.observe(lambda _: self._fill_entries(), names="value")
         self._entry.observe(lambda _: self._fill_options(), names="value")
-        self._language.observe(lambda _: self._show_code(), names="value")
+        self._language.observe(self._language_chosen, names="value")
         self._compute.on_click(lambda _: self.compute())
         self.children = (
             self._menu, widgets.HBox([self._entry, self._compute]), self._option_box,
@@ -369,6 +374,7 @@ class ModelMenu(widgets.VBox):
             return None
         elapsed = time.perf_counter() - start
         self.result, self._shown = result, entry
+        self._offer_languages(entry)
         self._pseudo_inverse, self.numbers, self.numeric_view.value = False, None, ""
         self.model = result if isinstance(result, Model) else getattr(result, "model", None)
         if isinstance(self.model, Model):
@@ -378,6 +384,7 @@ class ModelMenu(widgets.VBox):
                 f"</span> <small>(computed in {elapsed:.2f} s)</small>")
             self.equations.value = (_matrix_html(self.model)
                                     + model_html(self.model, max_equations=20, header=False))
+            self.values_text.placeholder = self._example_values(self.model)
         else:
             self.ops_label.value = f"<b>{html.escape(entry.label or entry.name)}</b>"
             shown = getattr(result, "_repr_html_", None)
@@ -443,6 +450,13 @@ class ModelMenu(widgets.VBox):
         except ValueError as exc:
             self.numeric_view.value = _note(str(exc))
             return None
+        known = {s.name for s in model.inputs} | set(self.robot.symbol_names()) \
+            | set(self.parameter_set())
+        unknown = [name for name in typed if name not in known]
+        if unknown:  # a typo would otherwise be ignored and the model evaluated without it
+            self.numeric_view.value = _note(
+                f"{', '.join(unknown)}: not a symbol of {model.name} or of {self.robot.name}")
+            return None
         values = {**(self.parameter_set() if self._use_set.value else {}), **typed}
         missing = [s.name for s in model.inputs if s.name not in values]
         if missing:
@@ -462,6 +476,30 @@ class ModelMenu(widgets.VBox):
         self.numbers = numbers
         self.numeric_view.value = _numeric_html(numbers, title)
         return numbers
+
+    def _example_values(self, model: Model) -> str:
+        """A placeholder that evaluates: ``name = 0.1`` for each input without a value."""
+        given = self.parameter_set() if self._use_set.value else {}
+        needed = [s.name for s in model.inputs if s.name not in given]
+        return ", ".join(f"{name} = 0.1" for name in needed) if needed else _PLACEHOLDER
+
+    def _offer_languages(self, entry: ModelSpec) -> None:
+        """Only the languages the entry prints in; the user's last choice where it can."""
+        labels = [registry.LANGUAGES[name].label for name in entry.languages]
+        if list(self._language.options) == labels:
+            return
+        self._offering = True
+        try:
+            self._language.options = labels
+            self._language.value = (self._wanted_language if self._wanted_language in labels
+                                    else labels[0] if labels else None)
+        finally:
+            self._offering = False
+
+    def _language_chosen(self, change: Mapping[str, Any]) -> None:
+        if not self._offering:
+            self._wanted_language = change["new"]
+        self._show_code()
 
     def code(self, language: str | None = None) -> str:
         """The code (or listing) of the model shown, in ``language`` (default: the one

@@ -211,3 +211,16 @@ def test_load_from_a_path_selects_the_first_table(editor, tmp_path):
     editor.load(path)
     assert editor._tabs.selected_index == 0
     assert editor.robot == sm.io.par.load_par(path)
+
+
+def test_reading_the_same_file_again_undoes_the_edits_and_clears_the_errors(editor):
+    """The same .par read again (to undo) rebuilds the tables: no red cell, no stale message
+    (issue 19, item 7), and later edits are accepted."""
+    text = editor.par_text()
+    assert not editor.set_cell("frame", 2, "ant", "2")  # a cycle 2 -> 2
+    assert "cycle" in editor._status.value
+    editor.load(text, text=True)
+    assert editor.errors == {} and "valid" in editor._status.value
+    assert not any("symoro-invalid" in cell._dom_classes for cell in editor._cells.values())
+    assert editor.cell("frame", 2, "ant").value == str(editor.robot.frame(2).ant)
+    assert editor.set_cell("frame", 3, "d", "D3 + 0.05")

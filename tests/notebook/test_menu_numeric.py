@@ -114,3 +114,44 @@ def test_a_report_without_numbers_says_so():
     menu.compute()
     assert menu.evaluate() is None
     assert "no numeric form" in menu.numeric_view.value
+
+
+# -- the defects of issue 19, item 7 --------------------------------------------------------
+
+def test_the_placeholder_of_a_computed_model_evaluates():
+    """The numeric panel's example is the model's own inputs without a value: typed as it is,
+    it evaluates (the fixed example "th1 = 0.1, th2 = pi/4" lacked r3, th4… for the
+    Stanford arm)."""
+    menu = ModelMenu(sm.robots.load("stanford"))
+    menu.select("Geometric", "Transformation matrix", i=0, j=6)
+    menu.compute()
+    placeholder = menu.values_text.placeholder
+    assert "r3 = 0.1" in placeholder and "th6 = 0.1" in placeholder
+    menu.values_text.value = placeholder
+    numbers = menu.evaluate()
+    assert numbers is not None and numbers.shape == (4, 4)
+    assert np.isfinite(numbers).all()
+
+
+def test_an_unknown_name_is_refused_not_ignored():
+    menu = ModelMenu(sm.robots.load("rx90"))
+    menu.select("Geometric", "Transformation matrix", i=0, j=6)
+    menu.values_text.value = POSE + ", foo = 1"
+    assert menu.evaluate() is None and menu.numbers is None
+    assert "foo: not a symbol of" in menu.numeric_view.value
+    menu.values_text.value = POSE + ", D3 = 0.5"  # a parameter of the robot: accepted
+    assert menu.evaluate() is not None
+
+
+def test_the_languages_offered_are_those_the_model_prints_in():
+    """Base inertial parameters print as text and LaTeX: with C chosen, the menu offers
+    those two instead of showing a ValueError, and C comes back for the next model."""
+    menu = ModelMenu(sm.robots.load("rx90"))
+    assert menu._language.value == "C"
+    menu.select("Identification", "Base inertial parameters")
+    menu.compute()
+    assert list(menu._language.options) == ["text", "LaTeX"]
+    assert "ValueError" not in menu.code_view.value and "<pre" in menu.code_view.value
+    menu.select("Dynamic", "Inverse dynamic model (Newton-Euler)")
+    menu.compute()
+    assert menu._language.value == "C" and "void" in menu.code_view.value

@@ -1,0 +1,71 @@
+"""`make lab`, the README's first command, serves the tutorials — also as root (issue 19).
+
+Jupyter refuses to start as root without ``--allow-root``; Docker images, Colab and many lab
+machines run as root, where `make lab` used to exit with status 2.
+"""
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+VENV = ROOT / ".venv" / "bin" / "jupyter"
+
+pytestmark = pytest.mark.skipif(shutil.which("make") is None or not VENV.exists(),
+                                reason="needs make and the venv of make (make test builds it)")
+
+
+def _dry_run() -> str:
+    done = subprocess.run(["make", "-n", "lab", "LAB_ARGS=--no-browser"], cwd=ROOT,
+                          capture_output=True, text=True, check=True)
+    return done.stdout.strip().splitlines()[-1]
+
+
+def test_the_lab_command_allows_root_exactly_when_it_runs_as_root():
+    command = _dry_run()
+    assert "jupyter lab notebooks/" in command and command.endswith("--no-browser")
+    assert ("--allow-root" in command) == (os.geteuid() == 0)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def test_make_lab_serves_the_notebooks():
+    port = _free_port()
+    args = (f"LAB_ARGS=--no-browser --port={port} --ip=127.0.0.1 "
+            "--IdentityProvider.token= --ServerApp.password=")
+    process = subprocess.Popen(["make", "lab", args], cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        listing = None
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline and process.poll() is None:
+            try:
+                url = f"http://127.0.0.1:{port}/api/contents"
+                with urllib.request.urlopen(url, timeout=5) as response:
+                    listing = response.read().decode("utf-8")
+                break
+            except OSError:
+                time.sleep(0.5)
+        output = b"" if process.poll() is None else process.stdout.read()
+        assert listing is not None, f"make lab did not serve (status {process.poll()}): " \
+                                    f"{output.decode(errors='replace')[-2000:]}"
+        assert "00_" in listing and ".ipynb" in listing
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGTERM)
+            try:
+                process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.killpg(process.pid, signal.SIGKILL)
+        process.stdout.close()
