@@ -70,6 +70,9 @@ __all__ = ["RobotEditor", "new_robot", "CellKey"]
 #: base, index is the component (0-based) and field the vector ("G", "Z", "W0"…).
 CellKey = tuple[str, Any, str]
 
+#: The *New* button, and the same button asking to confirm.
+_NEW, _CONFIRM = "New robot", "Replace the tables?"
+
 _INTEGER_FIELDS = {*STRUCTURE_FIELDS, "eta"}
 _BASE_SIZES = {name: 16 if name == "Z" else 3 for name in BASE_FIELDS}
 # Invalid cells get this class; the rule lives in the editor (an HTML widget's <style>), so
@@ -199,12 +202,9 @@ class RobotEditor(widgets.VBox):
                                           layout=widgets.Layout(width="120px"))
         self._mobile = widgets.Checkbox(description="mobile base", indent=False,
                                         layout=widgets.Layout(width="110px"))
-        new = widgets.Button(description="New robot", icon="file",
-                             tooltip="A new robot with these sizes (guide §5.4.1)")
-        new.on_click(lambda _: self.new(self._nl.value, self._nj.value, self._type.value,
-                                        is_floating=self._floating.value,
-                                        is_mobile=self._mobile.value,
-                                        name=self._name.value or "robot"))
+        new = self._new_button = widgets.Button(
+            description=_NEW, icon="file", tooltip="A new robot with these sizes (guide §5.4.1)")
+        new.on_click(lambda _: self._new_clicked())
         self._upload = widgets.FileUpload(accept=".par", multiple=False,
                                           description="Load .par")
         self._forgetting = False  # True while the editor empties the upload's content
@@ -213,6 +213,24 @@ class RobotEditor(widgets.VBox):
         row2 = widgets.HBox([self._floating, self._mobile, new, self._upload, self._download],
                             layout=widgets.Layout(align_items="center"))
         return widgets.VBox([row1, row2])
+
+    def _new_clicked(self) -> None:
+        """The *New* button: the first click asks (the tables are replaced, not saved), the
+        second one starts the new robot."""
+        if self._new_button.description == _NEW:
+            self._new_button.description, self._new_button.button_style = _CONFIRM, "warning"
+            self.report(f"New robot: click \u201c{_CONFIRM}\u201d to replace the tables of "
+                        f"{self.robot.name} (save them first with \u201cSave\u201d)")
+            return
+        self._reset_new_button()
+        self.new(self._nl.value, self._nj.value, self._type.value,
+                 is_floating=self._floating.value, is_mobile=self._mobile.value,
+                 name=self._name.value or "robot")
+
+    def _reset_new_button(self) -> None:
+        if self._new_button.description != _NEW:
+            self._new_button.description, self._new_button.button_style = _NEW, ""
+            self._show_errors()
 
     def new(self, nl: int, nj: int | None = None, structure: int = 0, *,
             is_floating: bool = False, is_mobile: bool = False, name: str = "robot") -> None:
@@ -290,6 +308,7 @@ class RobotEditor(widgets.VBox):
     # -- tables ----------------------------------------------------------------------------
     def _on_robot(self, change: Mapping[str, Any]) -> None:
         robot: Robot = change["new"]
+        self._reset_new_button()  # a question about the tables shown before
         if not self._from_cells:
             self._build_tables(robot)
         self._summary.value = (
@@ -382,6 +401,7 @@ class RobotEditor(widgets.VBox):
     def _edited(self, key: CellKey, text: str) -> None:
         if self._quiet:
             return
+        self._reset_new_button()  # asked about the tables before this edit
         errors: dict[CellKey, str] = dict(self.errors)
         try:
             value = _parse(text, key[2] in _INTEGER_FIELDS, _where(key))

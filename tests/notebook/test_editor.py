@@ -224,3 +224,18 @@ def test_reading_the_same_file_again_undoes_the_edits_and_clears_the_errors(edit
     assert not any("symoro-invalid" in cell._dom_classes for cell in editor._cells.values())
     assert editor.cell("frame", 2, "ant").value == str(editor.robot.frame(2).ant)
     assert editor.set_cell("frame", 3, "d", "D3 + 0.05")
+
+
+def test_new_robot_asks_before_it_replaces_the_tables(editor):
+    """The New button replaces the tables only when clicked twice (issue 19, item 7)."""
+    before = editor.robot
+    editor._nl.value, editor._nj.value = 2, 2
+    editor._new_button.click()
+    assert editor.robot == before and "click" in editor._status.value
+    assert editor._new_button.description == "Replace the tables?"
+    assert editor.set_cell("frame", 3, "d", "D3 + 0.05")  # an edit withdraws the question
+    assert editor._new_button.description == "New robot"
+    editor._new_button.click()
+    editor._new_button.click()
+    assert editor.robot.nl == 2 and editor._new_button.description == "New robot"
+    assert "valid" in editor._status.value
