@@ -36,7 +36,12 @@ def __getattr__(name: str) -> Any:
         from .menu import ModelMenu
         return ModelMenu
     if name == "RobotViewer":
-        from .viewer import RobotViewer
+        try:
+            from .viewer import RobotViewer
+        except ModuleNotFoundError as error:  # meshcat missing: editor and menu still work
+            if (error.name or "symoro").startswith("symoro"):
+                raise  # symoro's own module: a bug, not a missing dependency
+            return _viewer_missing(error)
         return RobotViewer
     if name == "check":
         from .exercises import check
@@ -48,6 +53,19 @@ def __getattr__(name: str) -> Any:
         import symoro.notebook.display as display
         return display
     raise AttributeError(f"module 'symoro.notebook' has no attribute {name!r}")
+
+
+def _viewer_missing(error: ModuleNotFoundError) -> type:
+    """A stand-in for :class:`RobotViewer` when its dependencies are not installed: the
+    import line of a tutorial works, and making a viewer says what to install."""
+    reason = error.name
+
+    class RobotViewer:
+        def __init__(self, *args: Any, **kwargs: Any) -> None:
+            raise ImportError(f"RobotViewer needs meshcat ({reason} is missing): "
+                              "pip install 'symoro[notebook]' or pip install meshcat")
+
+    return RobotViewer
 
 
 def __dir__() -> list[str]:

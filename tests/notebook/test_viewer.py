@@ -290,3 +290,25 @@ def test_server_dies_with_its_kernel():
     while _alive(pid) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert not _alive(pid)
+
+
+def test_without_meshcat_the_notebook_layer_imports_and_the_viewer_says_what_to_install():
+    """A tutorial's import line works without meshcat (only the viewer needs it); making a
+    viewer then names what to install (issue 19, item 4: a first part)."""
+    import subprocess
+    import sys
+
+    code = ("import sys\n"
+            "sys.modules['meshcat'] = None  # as if it were not installed\n"
+            "from symoro.notebook import ModelMenu, RobotEditor, RobotViewer\n"
+            "import symoro as sm\n"
+            "robot = sm.robots.load('rx90')\n"
+            "RobotEditor(robot), ModelMenu(robot)\n"
+            "try:\n"
+            "    RobotViewer(robot)\n"
+            "except ImportError as error:\n"
+            "    print(error)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "RobotViewer needs meshcat" in done.stdout and "pip install" in done.stdout
