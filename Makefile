@@ -42,10 +42,13 @@ lint: $(STAMP)
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest tests -m "not browser" -x -q
 
-# Re-execute the tutorials and save their outputs (what nbval compares against).
+# Re-execute the tutorials and save their outputs (what nbval compares against), without the
+# widgets' state: a saved editor or menu shows its HTML snapshot, not a widget without a kernel.
 notebooks: $(STAMP)
 	$(BIN)/jupyter nbconvert --to notebook --execute --inplace \
-		--ExecutePreprocessor.record_timing=False notebooks/*.ipynb
+		--ExecutePreprocessor.record_timing=False --ExecutePreprocessor.store_widget_state=False \
+		notebooks/*.ipynb
+	$(BIN)/python -m symoro.notebook.student --strip-widget-state notebooks/*.ipynb
 
 # The student versions of the tutorials: student/NN_*.ipynb, the answers between
 # "### BEGIN SOLUTION" and "### END SOLUTION" blanked, the outputs cleared

@@ -45,7 +45,7 @@ from ipywidgets.widgets.widget_string import HTMLStyle, TextStyle
 
 from symoro.io.expr import ExpressionError, parse_expression
 from symoro.io.par import ParError, dumps_par, load_par, loads_par, read_text, save_par
-from symoro.notebook.display import format_value
+from symoro.notebook.display import format_value, robot_html
 from symoro.robot import (
     BASE_FIELDS,
     BASE_MOTION_FIELDS,
@@ -495,6 +495,16 @@ class RobotEditor(widgets.VBox):
         else:
             self._status.value = ("<div class='symoro-ok' style='color: #2ca02c'>"
                                   "&#x2714; valid</div>")
+
+    def _repr_mimebundle_(self, **kwargs: Any) -> Any:
+        # the tables as HTML too: what a notebook saved without widget state, opened without
+        # a kernel or untrusted, shows in place of the widget
+        bundle = super()._repr_mimebundle_(**kwargs)
+        if isinstance(bundle, dict):
+            bundle["text/html"] = (f"<div class='symoro-editor-snapshot'><p><i>The editor of "
+                                   f"{html.escape(self.robot.name)} (run the notebook to edit "
+                                   f"it)</i></p>{robot_html(self.robot)}</div>")
+        return bundle
 
     def report(self, message: str) -> None:
         """Show a message in the status line (load errors, viewer errors…)."""

@@ -537,6 +537,18 @@ class ModelMenu(widgets.VBox):
         self.code_view.value = (f"<pre style='font-size: 85%; line-height: 1.25'>"
                                 f"{html.escape(source)}</pre>")
 
+    def _repr_mimebundle_(self, **kwargs: Any) -> Any:
+        # the model shown as HTML too: what a notebook saved without widget state, opened
+        # without a kernel or untrusted, shows in place of the widget
+        bundle = super()._repr_mimebundle_(**kwargs)
+        if isinstance(bundle, dict):
+            shown = (model_html(self.model, max_equations=20) if self.model is not None
+                     else "<p>no model computed yet</p>")
+            bundle["text/html"] = (f"<div class='symoro-menu-snapshot'><p><i>The model menu "
+                                   f"of {html.escape(self.robot.name)} (run the notebook to "
+                                   f"choose a model)</i></p>{shown}</div>")
+        return bundle
+
     def __repr__(self) -> str:
         entry = self._entry.value
         shown = f", showing {self.model.name}" if self.model is not None else ""

@@ -18,12 +18,15 @@ after it (the self-check, and the rest of the notebook) still run:
 - the marker lines go; the indentation of the ``### BEGIN SOLUTION`` line is kept, so a block
   may sit inside an ``if`` or a function;
 - in a Markdown cell the lines between the markers become ``*Your answer here.*``;
-- every code cell loses its outputs and execution count.
+- every code cell loses its outputs and execution count, and the notebook its saved widget
+  state (which holds the widgets' values: the answers typed into an editor).
 
 ``python -m symoro.notebook.student [SOURCE_DIR] [OUTPUT_DIR]`` (``make student``) writes
 ``OUTPUT_DIR/NN_*.ipynb`` for each ``SOURCE_DIR/NN_*.ipynb`` (defaults: ``notebooks`` and
 ``student``).  Unbalanced markers, or a block that is not valid Python, stop it with an error
-naming the notebook, the cell and the line.
+naming the notebook, the cell and the line.  ``python -m symoro.notebook.student
+--strip-widget-state FILE...`` removes the saved widget state of notebooks in place (``make
+notebooks``: a saved editor or menu then shows its HTML snapshot).
 
 >>> print(blank_source("x = 1\\n### BEGIN SOLUTION\\na, b = 2, 3  # why\\nprint(a)\\n"
 ...                    "### END SOLUTION\\ncheck(a)"))
@@ -46,6 +49,7 @@ from typing import Any, Sequence
 import nbformat
 
 __all__ = ["BEGIN", "END", "StudentError", "blank_source", "solution_blocks", "student_notebook",
+           "without_widget_state",
            "write_students", "main"]
 
 BEGIN = "### BEGIN SOLUTION"
@@ -141,9 +145,25 @@ def solution_blocks(source: str) -> list[str]:
     return blocks
 
 
+def without_widget_state(notebook: Any) -> bool:
+    """Remove the saved widget state (``metadata.widgets``) of an ``nbformat`` notebook, in
+    place; whether there was one.
+
+    Examples
+    --------
+    >>> import nbformat
+    >>> notebook = nbformat.v4.new_notebook(metadata={"widgets": {"state": {}}})
+    >>> without_widget_state(notebook), "widgets" in notebook.metadata
+    (True, False)
+    """
+    return notebook.metadata.pop("widgets", None) is not None
+
+
 def student_notebook(notebook: Any, name: str = "notebook") -> Any:
-    """A copy of an ``nbformat`` notebook, solutions blanked and code outputs cleared."""
+    """A copy of an ``nbformat`` notebook, solutions blanked, code outputs and widget state
+    cleared."""
     student = copy.deepcopy(notebook)
+    without_widget_state(student)
     for index, cell in enumerate(student.cells):
         where = f"{name}, cell {index}"
         if cell.cell_type == "code":
@@ -179,7 +199,16 @@ def main(argv: Sequence[str] | None = None) -> int:
                                      "tutorial notebooks (solutions blanked, outputs cleared).")
     parser.add_argument("source", nargs="?", default="notebooks")
     parser.add_argument("output", nargs="?", default="student")
+    parser.add_argument("--strip-widget-state", nargs="+", metavar="FILE",
+                        help="remove the saved widget state of these notebooks, in place")
     args = parser.parse_args(argv)
+    if args.strip_widget_state:
+        for path in args.strip_widget_state:
+            notebook = nbformat.read(path, as_version=4)
+            if without_widget_state(notebook):
+                nbformat.write(notebook, path)
+                print(f"{path}: widget state removed")
+        return 0
     try:
         written = write_students(args.source, args.output)
     except (StudentError, OSError) as exc:

@@ -108,3 +108,32 @@ def test_student_notebook_runs_blank_and_right_with_the_solution(path, monkeypat
             first = None
             checked += calls
     assert checked >= 2
+
+
+# -- saved widget state (issue 19, item 5) ---------------------------------------------------
+
+def test_no_shipped_or_student_notebook_keeps_widget_state():
+    """The widgets' saved state held the answers typed into an editor (the SCARA table of
+    07) and most of 01's bytes: neither the tutorials nor their student versions keep it."""
+    from symoro.notebook.student import without_widget_state
+
+    for path in NOTEBOOKS:
+        notebook = nbformat.read(path, as_version=4)
+        assert "widgets" not in notebook.metadata, path.name
+        notebook.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": {}}
+        assert "widgets" not in student_notebook(notebook, path.name).metadata
+        assert without_widget_state(notebook) and not without_widget_state(notebook)
+
+
+def test_a_saved_editor_or_menu_shows_an_html_snapshot():
+    """Opened untrusted or without a kernel, a saved editor shows its robot's tables and a
+    saved menu the model it showed (HTML beside the widget view in the output)."""
+    path = ROOT / "notebooks" / "01_describe_a_robot.ipynb"
+    kinds = []
+    for cell in nbformat.read(path, as_version=4).cells:
+        for output in cell.get("outputs", []):
+            data = output.get("data", {})
+            if "application/vnd.jupyter.widget-view+json" in data and "text/html" in data:
+                html = data["text/html"]
+                kinds += [kind for kind in ("editor", "menu") if f"symoro-{kind}-snapshot" in html]
+    assert "editor" in kinds and "menu" in kinds
