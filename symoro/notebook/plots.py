@@ -56,14 +56,39 @@ def _finish(figure: Any) -> Any:
     return figure
 
 
+def _unit_labels(units: str | Sequence[str] | None) -> tuple[str, str, str]:
+    """The axis labels of q, q̇, q̈ with the units of the joints' positions (``"rad"``, ``"m"``,
+    one for all or one per joint)."""
+    if units is None:
+        return "q", "q̇", "q̈"
+    kinds = [units] if isinstance(units, str) else list(dict.fromkeys(units))
+
+    def label(symbol: str, per: str) -> str:
+        return f"{symbol} [{', '.join(unit + per for unit in kinds)}]"
+
+    return label("q", ""), label("q̇", "/s"), label("q̈", "/s²")
+
+
 def plot_joints(t: Array, q: Array, qd: Array | None = None, qdd: Array | None = None,
-                names: Sequence[str] | None = None, title: str | None = None) -> Any:
+                names: Sequence[str] | None = None, title: str | None = None,
+                units: str | Sequence[str] | None = None) -> Any:
     """Joint positions (and velocities, accelerations) against time: one axis each.
 
-    ``q``, ``qd``, ``qdd`` have shape ``(n_joints, len(t))``.
+    ``q``, ``qd``, ``qdd`` have shape ``(n_joints, len(t))``; ``units`` is the unit of the
+    positions, ``"rad"`` or ``"m"``, or one per joint (the velocities and accelerations get
+    theirs per second).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0, 1, 5)
+    >>> figure = plot_joints(t, np.zeros((2, 5)), np.zeros((2, 5)), units=["rad", "m"])
+    >>> [ax.get_ylabel() for ax in figure.axes]
+    ['q [rad, m]', 'q̇ [rad/s, m/s]']
     """
+    symbols = _unit_labels(units)
     series = [(np.atleast_2d(s), label)
-              for s, label in ((q, "q"), (qd, "q̇"), (qdd, "q̈")) if s is not None]
+              for s, label in zip((q, qd, qdd), symbols, strict=True) if s is not None]
     labels = _names(series[0][0].shape[0], names, "q")
     figure, axes = plt.subplots(len(series), 1, sharex=True,
                                 figsize=(7, 2.2 * len(series) + 0.6), squeeze=False)
