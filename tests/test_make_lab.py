@@ -22,10 +22,15 @@ pytestmark = pytest.mark.skipif(shutil.which("make") is None or not VENV.exists(
                                 reason="needs make and the venv of make (make test builds it)")
 
 
+def _env() -> dict[str, str]:
+    # run as a user would, not as a sub-make of `make test` (which prints "Entering directory")
+    return {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MAKELEVEL", "MFLAGS")}
+
+
 def _dry_run() -> str:
-    done = subprocess.run(["make", "-n", "lab", "LAB_ARGS=--no-browser"], cwd=ROOT,
-                          capture_output=True, text=True, check=True)
-    return done.stdout.strip().splitlines()[-1]
+    done = subprocess.run(["make", "--no-print-directory", "-n", "lab", "LAB_ARGS=--no-browser"],
+                          cwd=ROOT, capture_output=True, text=True, check=True, env=_env())
+    return next(line for line in done.stdout.splitlines() if "jupyter lab" in line)
 
 
 def test_the_lab_command_allows_root_exactly_when_it_runs_as_root():
@@ -44,8 +49,9 @@ def test_make_lab_serves_the_notebooks():
     port = _free_port()
     args = (f"LAB_ARGS=--no-browser --port={port} --ip=127.0.0.1 "
             "--IdentityProvider.token= --ServerApp.password=")
-    process = subprocess.Popen(["make", "lab", args], cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.STDOUT, start_new_session=True)
+    process = subprocess.Popen(["make", "--no-print-directory", "lab", args], cwd=ROOT,
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                               start_new_session=True, env=_env())
     try:
         listing = None
         deadline = time.monotonic() + 90

@@ -445,17 +445,8 @@ class ModelMenu(widgets.VBox):
             self.numeric_view.value = _note(f"{self.result.__class__.__name__} has no "
                                             "numeric form")
             return None
-        try:
-            typed = parse_values(self.values_text.value)
-        except ValueError as exc:
-            self.numeric_view.value = _note(str(exc))
-            return None
-        known = {s.name for s in model.inputs} | set(self.robot.symbol_names()) \
-            | set(self.parameter_set())
-        unknown = [name for name in typed if name not in known]
-        if unknown:  # a typo would otherwise be ignored and the model evaluated without it
-            self.numeric_view.value = _note(
-                f"{', '.join(unknown)}: not a symbol of {model.name} or of {self.robot.name}")
+        typed = self._typed(model)
+        if typed is None:
             return None
         values = {**(self.parameter_set() if self._use_set.value else {}), **typed}
         missing = [s.name for s in model.inputs if s.name not in values]
@@ -476,6 +467,23 @@ class ModelMenu(widgets.VBox):
         self.numbers = numbers
         self.numeric_view.value = _numeric_html(numbers, title)
         return numbers
+
+    def _typed(self, model: Model) -> dict[str, float] | None:
+        """The values typed, or None with the reason shown: a bad pair, or a name that is no
+        symbol of the model or the robot (a typo would otherwise be ignored)."""
+        try:
+            typed = parse_values(self.values_text.value)
+        except ValueError as exc:
+            self.numeric_view.value = _note(str(exc))
+            return None
+        known = {s.name for s in model.inputs} | set(self.robot.symbol_names()) \
+            | set(self.parameter_set())
+        unknown = [name for name in typed if name not in known]
+        if unknown:
+            self.numeric_view.value = _note(
+                f"{', '.join(unknown)}: not a symbol of {model.name} or of {self.robot.name}")
+            return None
+        return typed
 
     def _example_values(self, model: Model) -> str:
         """A placeholder that evaluates: ``name = 0.1`` for each input without a value."""

@@ -140,26 +140,24 @@ def _snapshot_cells(notebook: Path) -> list[tuple[int, str]]:
     return found
 
 
-def test_a_saved_editor_and_menu_show_their_snapshot_without_trust_and_kernel(
-        tmp_path_factory, chromium):
+def test_a_saved_editor_and_menu_show_their_snapshot_without_trust_and_kernel(page, lab):
     """Notebook 01 from disk, untrusted, its kernel stopped: the editor shows its tables and
     the menu its equations, not "Loading widget..." or a bare repr."""
-    notebook = next(n for n in _notebooks() if n.name.startswith("01_"))
+    url, token = lab
+    notebook = next(n for n in WITH_SCENES if n.name.startswith("01_"))
     cells = _snapshot_cells(notebook)
     assert {kind for _, kind in cells} == {"editor", "menu"}
-    with jupyterlab(tmp_path_factory.mktemp("lab-snapshots"), [notebook],
-                    "jupyterlab-snapshots.log") as (url, token), \
-            chromium_page(chromium, tmp_path_factory.mktemp("chromium-snap")) as page:
-        goto_notebook(page, url, token, notebook.name, kernel=False)
-        trusted = page.evaluate(_NO_KERNEL, notebook.name)
-        assert trusted and not any(trusted)
-        for index, kind in cells:
-            page.evaluate(_SHOW_CELL, [notebook.name, index])
-            cell = page.locator(f'[data-symoro-cell="{index}"]')
-            snapshot = cell.locator(f".symoro-{kind}-snapshot").first
-            snapshot.wait_for(state="visible", timeout=20_000)
-            text = snapshot.inner_text()
-            assert ("Geometric parameters" if kind == "editor" else "equations") in text
-            assert "Loading widget" not in cell.inner_text()
-            cell.locator(".jp-OutputArea-output").first.screenshot(
-                path=str(ARTIFACTS / f"{notebook.stem}_saved_{kind}_{index}.png"))
+    goto_notebook(page, url, token, notebook.name, kernel=False)
+    trusted = page.evaluate(_NO_KERNEL, notebook.name)
+    assert trusted and not any(trusted)
+    for index, kind in cells:
+        page.evaluate(_SHOW_CELL, [notebook.name, index])
+        cell = page.locator(f'[data-symoro-cell="{index}"]')
+        snapshot = cell.locator(f".symoro-{kind}-snapshot").first
+        snapshot.wait_for(state="visible", timeout=20_000)
+        text = snapshot.inner_text()
+        assert ("Geometric parameters" if kind == "editor" else "equations") in text
+        assert "Loading widget" not in cell.inner_text()
+        cell.locator(".jp-OutputArea-output").first.screenshot(
+            path=str(ARTIFACTS / f"{notebook.stem}_saved_{kind}_{index}.png"))
+    page.evaluate(CLOSE, notebook.name)
