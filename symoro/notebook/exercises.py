@@ -23,7 +23,13 @@ What "equal" means depends on the expected value:
 >>> check(..., 2, hint="look at the torques")
 ✘ not yet: look at the torques
 >>> check([0.0, 0.1], [0.0, 0.1, 0.0], hint="three coordinates")
-✘ not yet: three coordinates
+✘ not yet: expected 3 numbers, got a list of 2
+>>> check("2", 2, hint="look at the torques")
+✘ not yet: expected a number, got a string
+
+An answer of the wrong kind or shape is told so first (``expected a 3×1 matrix, got a list of
+5``); the hint is for an answer of the right kind that is not right yet.  Neither shows a
+value of the expected answer, only its kind and shape.
 >>> is_right({"ZZ1", "ia1"}, {"IA1", "ZZ1"})
 True
 """
@@ -123,6 +129,66 @@ def _compare(answer: Any, expected: Any, tol: float) -> bool:
     return bool(answer == expected)
 
 
+def _kind(x: Any) -> str:
+    """What ``x`` is, in a few words (``a list of 5``, ``a NumPy array of shape (6, 1)``)."""
+    if isinstance(x, str):
+        return "a string"
+    if isinstance(x, (bool, np.bool_)):
+        return f"{bool(x)} (a bool)"
+    if isinstance(x, sympy.MatrixBase):
+        return f"a {x.rows}×{x.cols} SymPy matrix"
+    if isinstance(x, np.ndarray):
+        return f"a NumPy array of shape {x.shape}"
+    if isinstance(x, (list, tuple, set, frozenset)):
+        return f"a {type(x).__name__} of {len(x)}"
+    if isinstance(x, Mapping):
+        return f"a dict of {len(x)} entries"
+    if _is_number(x):
+        return "a number"
+    if isinstance(x, sympy.Basic):
+        return "a SymPy expression"
+    return f"a {type(x).__name__}"
+
+
+def _numbers(count: int) -> str:
+    return "1 number" if count == 1 else f"{count} numbers"
+
+
+def _mismatch(answer: Any, expected: Any) -> str | None:
+    """The answer's kind or shape if it cannot be the expected one's, else None (a blank
+    answer is not a mismatch: the hint says what to look for)."""
+    # complexity: one branch per kind of expected answer, those of _compare in its order
+    if answer is None or answer is Ellipsis:
+        return None
+    if isinstance(expected, (bool, np.bool_)):
+        ok, want = isinstance(answer, (bool, np.bool_)), "True or False"
+    elif _is_number(expected):
+        ok, want = _is_number(answer), "a number"
+    elif isinstance(expected, sympy.MatrixBase):
+        want = f"a {expected.rows}×{expected.cols} matrix"
+        ok = isinstance(answer, sympy.MatrixBase) and answer.shape == expected.shape
+    elif isinstance(expected, sympy.Basic):
+        ok = isinstance(answer, (sympy.Basic, int, float)) and not isinstance(
+            answer, (bool, sympy.MatrixBase))
+        want = "a SymPy expression"
+    elif isinstance(expected, str):
+        ok, want = isinstance(answer, str), "a string"
+    elif isinstance(expected, (set, frozenset)):
+        ok, want = isinstance(answer, (set, frozenset, list, tuple)), "a set"
+    elif isinstance(expected, Mapping):
+        ok, want = isinstance(answer, Mapping), "a dict"
+    elif isinstance(expected, np.ndarray) or _is_numeric_sequence(expected):
+        shape = np.shape(expected)
+        want = _numbers(shape[0]) if len(shape) == 1 else f"an array of shape {shape}"
+        if isinstance(answer, (list, tuple, np.ndarray)) and np.shape(answer) == shape \
+                and not _is_numeric_sequence(answer):
+            return f"expected {want}, got {_kind(answer)} that are not all numbers"
+        ok = (_is_numeric_sequence(answer) or _is_number(answer)) and np.shape(answer) == shape
+    else:
+        return None
+    return None if ok else f"expected {want}, got {_kind(answer)}"
+
+
 def is_right(answer: Any, expected: Any, *, tol: float = 1e-9) -> bool:
     """Whether ``answer`` equals ``expected`` by the rules of this module; never raises.
 
@@ -164,5 +230,10 @@ def check(answer: Any, expected: Any, *, hint: str, tol: float = 1e-9,
     """
     if is_right(answer, expected, tol=tol):
         print(f"{RIGHT}: {explain}" if explain else RIGHT)
-    else:
-        print(f"{NOT_YET}: {hint}" if hint else NOT_YET)
+        return
+    try:
+        why = _mismatch(answer, expected)
+    except Exception:  # an answer whose shape cannot even be read: the hint
+        why = None
+    message = why or hint
+    print(f"{NOT_YET}: {message}" if message else NOT_YET)

@@ -48,19 +48,40 @@ def test_right_answers(answer, expected, capsys):
     assert capsys.readouterr().out.strip() == RIGHT
 
 
-@pytest.mark.parametrize("answer, expected", [
-    (..., 2), (None, 2), (3, 2), (2.1, 2), ("2", 2), (True, 1), (1, True),
-    (float("nan"), 1.0), ([0.0, 0.1], [0.0, 0.1, 0.0]), ([[1, 0]], [1, 0]),
-    (..., np.zeros(3)), ("abc", np.zeros(3)), (["a", "b"], [1, 2]),
-    ("sin(x)", sympy.sin(x)), (sympy.cos(x), sympy.sin(x)), (sympy.Matrix([x]), x),
-    (x, sympy.Matrix([x])), (..., "newton-euler"), (3, "3"), ({3}, {3, 4}), ("34", {3, 4}),
-    ({"a": 1}, {"a": 2}), ({"a": 1}, {"b": 1}), ([1, 2], {"a": 1}), (Hostile(), 1.0),
-    (Hostile(), {1}), (Hostile(), object()), (..., [..., 2]),
-])
-def test_not_yet_never_raises(answer, expected, capsys):
+#: (answer, expected, what check says): the hint for an answer of the right kind, else what
+#: kind or shape was expected (never a value of the expected answer).
+NOT_YET_CASES = [
+    (..., 2, None), (None, 2, None), (3, 2, None), (2.1, 2, None),
+    ("2", 2, "expected a number, got a string"), (True, 1, "expected a number, got True"),
+    (1, True, "expected True or False, got a number"), (float("nan"), 1.0, None),
+    ([0.0, 0.1], [0.0, 0.1, 0.0], "expected 3 numbers, got a list of 2"),
+    ([[1, 0]], [1, 0], "expected 2 numbers, got a list of 1"), (..., np.zeros(3), None),
+    ("abc", np.zeros(3), "expected 3 numbers, got a string"),
+    (["a", "b"], [1, 2], "expected 2 numbers, got a list of 2 that are not all numbers"),
+    ("sin(x)", sympy.sin(x), "expected a SymPy expression, got a string"),
+    (sympy.cos(x), sympy.sin(x), None),
+    (sympy.Matrix([x]), x, "expected a SymPy expression, got a 1×1 SymPy matrix"),
+    (x, sympy.Matrix([x]), "expected a 1×1 matrix, got a SymPy expression"),
+    ("[1, 2]", sympy.zeros(6, 1), "expected a 6×1 matrix, got a string"),
+    ([0] * 5, sympy.zeros(6, 1), "expected a 6×1 matrix, got a list of 5"),
+    (np.zeros((6, 1)), sympy.zeros(6, 1),
+     "expected a 6×1 matrix, got a NumPy array of shape (6, 1)"),
+    (..., "newton-euler", None), (3, "3", "expected a string, got a number"),
+    ({3}, {3, 4}, None), ("34", {3, 4}, "expected a set, got a string"),
+    ({"a": 1}, {"a": 2}, None), ({"a": 1}, {"b": 1}, None),
+    ([1, 2], {"a": 1}, "expected a dict, got a list of 2"),
+    (Hostile(), 1.0, "expected a number, got a Hostile"), (Hostile(), {1}, "expected a set"),
+    (Hostile(), object(), None), (..., [..., 2], None),
+]
+
+
+@pytest.mark.parametrize("answer, expected, says", NOT_YET_CASES)
+def test_not_yet_never_raises_and_says_what_kind_was_expected(answer, expected, says, capsys):
     assert not is_right(answer, expected)
     check(answer, expected, hint="the torques above")
-    assert capsys.readouterr().out.strip() == f"{NOT_YET}: the torques above"
+    out = capsys.readouterr().out.strip()
+    assert out.startswith(f"{NOT_YET}: ")
+    assert out == f"{NOT_YET}: the torques above" if says is None else says in out
 
 
 def test_tolerance_is_relative_to_large_values():
