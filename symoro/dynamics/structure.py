@@ -45,6 +45,9 @@ Examples
 
 from __future__ import annotations
 
+from functools import partial
+from typing import Callable
+
 from symoro.core.model import Model
 from symoro.dynamics import closed_loop, flexible, floating, mobile
 from symoro.dynamics.direct import tree_ddm
@@ -62,6 +65,26 @@ def _robot(robot: Robot, tree: bool, base: bool) -> Robot:
         raise ValueError(f"{robot.name}: closed loops with a moving base or flexible joints "
                          f"are not modelled")
     return base_robot(robot, tree=tree) if base else robot
+
+
+def _case(robot: Robot, *, tree: bool, reference: bool = False, rigid: bool = False) -> str:
+    """Which builder models ``robot``: the rule of the table above, written once.
+
+    ``"moving tree"`` (a floating or mobile base with ``tree``), ``"mobile"``,
+    ``"floating"`` (its flexible joints included, unless ``reference`` asks for the positions
+    of zero elastic force), ``"flexible"``, ``"loops"`` (projected on the active joints) or
+    ``"tree"``.  ``rigid``: a model of the rigid robot (A and H), flexible joints aside.
+    """
+    if robot.has_moving_base and tree:
+        return "moving tree"
+    if robot.is_mobile:
+        return "mobile"
+    flexible_joints = not rigid and bool(flexible.flexible_joints(robot))
+    if robot.is_floating and not (reference and flexible_joints):
+        return "floating"
+    if flexible_joints:
+        return "flexible"
+    return "loops" if robot.n_loops and not tree else "tree"
 
 
 def idm(robot: Robot, *, tree: bool = False, base: bool = False, world: bool = True,
@@ -112,18 +135,13 @@ def idm(robot: Robot, *, tree: bool = False, base: bool = False, world: bool = T
     ['VPB1', 'VPB2', 'VPB3']
     """
     robot = _robot(robot, tree, base)
-    if robot.has_moving_base and tree:
-        return floating.base_wrench(robot)
-    if robot.is_mobile:
-        return mobile.mobile_idm(robot)
-    flexible_joints = flexible.flexible_joints(robot)
-    if robot.is_floating and not (reference and flexible_joints):
-        return floating.floating_idm(robot, world=world)  # its flexible joints included
-    if flexible_joints:
-        return flexible.flexible_idm(robot, reference=reference, world=world)
-    if robot.n_loops and not tree:
-        return closed_loop.closed_loop_idm(robot)
-    return tree_idm(robot)
+    builders: dict[str, Callable[[Robot], Model]] = {
+        "moving tree": floating.base_wrench, "mobile": mobile.mobile_idm,
+        "floating": partial(floating.floating_idm, world=world),
+        "flexible": partial(flexible.flexible_idm, reference=reference, world=world),
+        "loops": closed_loop.closed_loop_idm, "tree": tree_idm,
+    }
+    return builders[_case(robot, tree=tree, reference=reference)](robot)
 
 
 def ccg(robot: Robot, *, tree: bool = False, base: bool = False) -> Model:
@@ -160,13 +178,12 @@ def ccg(robot: Robot, *, tree: bool = False, base: bool = False) -> Model:
     False
     """
     robot = _robot(robot, tree, base)
-    if robot.is_floating or (robot.is_mobile and tree):
-        return floating.floating_ccg(robot)
-    if robot.is_mobile:
-        return mobile.mobile_ccg(robot)
-    if robot.n_loops and not tree:
-        return closed_loop.closed_loop_ccg(robot)
-    return tree_ccg(robot)
+    builders: dict[str, Callable[[Robot], Model]] = {
+        "moving tree": floating.floating_ccg, "mobile": mobile.mobile_ccg,
+        "floating": floating.floating_ccg, "loops": closed_loop.closed_loop_ccg,
+        "tree": tree_ccg,
+    }
+    return builders[_case(robot, tree=tree, rigid=True)](robot)
 
 
 def inertia_matrix(robot: Robot, *, tree: bool = False, base: bool = False) -> Model:
@@ -203,13 +220,12 @@ def inertia_matrix(robot: Robot, *, tree: bool = False, base: bool = False) -> M
     True
     """
     robot = _robot(robot, tree, base)
-    if robot.is_floating or (robot.is_mobile and tree):
-        return floating.floating_inertia_matrix(robot)
-    if robot.is_mobile:
-        return mobile.mobile_inertia_matrix(robot)
-    if robot.n_loops and not tree:
-        return closed_loop.closed_loop_inertia_matrix(robot)
-    return tree_inertia_matrix(robot)
+    builders: dict[str, Callable[[Robot], Model]] = {
+        "moving tree": floating.floating_inertia_matrix, "mobile": mobile.mobile_inertia_matrix,
+        "floating": floating.floating_inertia_matrix,
+        "loops": closed_loop.closed_loop_inertia_matrix, "tree": tree_inertia_matrix,
+    }
+    return builders[_case(robot, tree=tree, rigid=True)](robot)
 
 
 def ddm(robot: Robot, *, tree: bool = False, base: bool = False, world: bool = True,
@@ -257,14 +273,12 @@ def ddm(robot: Robot, *, tree: bool = False, base: bool = False, world: bool = T
     ['QDP1', 'QDP2']
     """
     robot = _robot(robot, tree, base)
-    if robot.is_mobile:
-        return mobile.mobile_ddm(robot)
-    flexible_joints = flexible.flexible_joints(robot)
-    if robot.is_floating and not (reference and flexible_joints):
-        return floating.floating_ddm(robot, world=world)  # its flexible joints included
-    if flexible_joints:
-        return flexible.flexible_ddm(robot, reference=reference, world=world)
-    if robot.n_loops and not tree:
-        return closed_loop.closed_loop_ddm(robot)
-    return tree_ddm(robot)
+    # tree: the equivalent tree of a closed loop; a moving base has no other DDM
+    builders: dict[str, Callable[[Robot], Model]] = {
+        "mobile": mobile.mobile_ddm, "floating": partial(floating.floating_ddm, world=world),
+        "flexible": partial(flexible.flexible_ddm, reference=reference, world=world),
+        "loops": closed_loop.closed_loop_ddm, "tree": tree_ddm,
+    }
+    case = _case(robot, tree=tree and not robot.has_moving_base, reference=reference)
+    return builders[case](robot)
 

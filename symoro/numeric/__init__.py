@@ -24,10 +24,8 @@ release, with a :class:`DeprecationWarning`.
 (4, 4)
 """
 
-from functools import partial
-
 from symoro import runtime as _runtime
-from symoro.deprecation import module_getattr
+from symoro.deprecation import moved
 from symoro.geometry.loops import LoopResidual
 from symoro.numeric.ik import igm_solver
 from symoro.numeric.kinematics import FrameKinematics
@@ -39,7 +37,6 @@ from symoro.runtime.solve import levenberg_marquardt
 __all__ = ["FrameKinematics", "igm_solver", "LoopSolver", "LoopResidual", "levenberg_marquardt",
            "quintic", "evaluate_along", "simulate", "energies"]
 
-__getattr__ = module_getattr("symoro.numeric", {
-    name: (partial(getattr, _runtime, name), f"symoro.runtime.{name}")
-    for name in ("CompiledModel", "compile_model", "CBatchModel", "CompilerError",
-                 "CompilerNotFoundError", "ResultFunction", "MissingValueError", "number")})
+__getattr__ = moved("symoro.numeric", {_runtime: [
+    "CompiledModel", "compile_model", "CBatchModel", "CompilerError", "CompilerNotFoundError",
+    "ResultFunction", "MissingValueError", "number"]})
