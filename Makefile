@@ -5,12 +5,12 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 LAB_ARGS ?=
 
-.PHONY: lab test test-fast lint notebooks student bench docs dist clean
+.PHONY: lab test test-fast lint notebooks release grade student bench docs dist clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[notebook,test,robots,docs]"
+	$(BIN)/python -m pip install --quiet -e ".[notebook,test,robots,docs,course]"
 	touch $(STAMP)
 
 # Jupyter refuses to run as root without --allow-root (Docker, Colab and many lab images run
@@ -50,11 +50,21 @@ notebooks: $(STAMP)
 		notebooks/*.ipynb
 	$(BIN)/python -m symoro.notebook.student --strip-widget-state notebooks/*.ipynb
 
-# The student versions of the tutorials: student/NN_*.ipynb, the answers between
-# "### BEGIN SOLUTION" and "### END SOLUTION" blanked, the outputs cleared
-# (symoro/notebook/student.py states the rule).
-student: $(STAMP)
-	$(BIN)/python -m symoro.notebook.student notebooks student
+# The course for nbgrader: course/source/NN_name/NN_name.ipynb and the student versions in
+# course/release/ (nbgrader's generate_assignment: solutions and hidden tests removed).
+COURSE ?= course
+release: $(STAMP)
+	$(BIN)/python -m symoro.notebook.course release notebooks $(COURSE)
+
+# Autograde submitted notebooks (SUBMISSIONS/<student>/NN_name.ipynb): the points per
+# student and exercise in $(COURSE)/grades.csv, the feedback in $(COURSE)/feedback/.
+grade: $(STAMP)
+	@test -n "$(SUBMISSIONS)" || { echo "usage: make grade SUBMISSIONS=dir"; exit 2; }
+	$(BIN)/python -m symoro.notebook.course grade $(SUBMISSIONS) $(COURSE)
+
+# Deprecated for one release: the student versions are nbgrader's release (make release).
+student: release
+	@echo "make student is deprecated: the student versions are in $(COURSE)/release/ (make release)"
 
 bench: $(STAMP)
 	for b in benchmarks/bench_*.py; do $(BIN)/python $$b || exit 1; done

@@ -5,8 +5,10 @@
 - :mod:`.viewer` (``RobotViewer``, the widget), built on :mod:`.scene` (the meshcat scene, its
   recorder and static page) and :mod:`.server` (the meshcat server process); its numbers come
   from :mod:`symoro.numeric`;
-- :mod:`.exercises` (``check``, the friendly self-check of the tutorials' exercises) and
-  :mod:`.student` (the student versions of the tutorials, ``make student``);
+- :mod:`.exercises` (``check``, the friendly self-check of the tutorials' exercises, and
+  ``grade``, the graded test that shares its verdict; a robot table judged by its motion in
+  :mod:`.same_robot`) and :mod:`.course` (the tutorials as an nbgrader course: ``make
+  release``, ``make grade``); :mod:`.student` strips the saved widget state;
 - :mod:`.plots` (matplotlib figures); :mod:`.display` re-exports the HTML/LaTeX display, which
   lives with the printers (:mod:`symoro.codegen.html`).
 
@@ -24,7 +26,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["RobotEditor", "ModelMenu", "RobotViewer", "plots", "display", "check"]
+__all__ = ["RobotEditor", "ModelMenu", "RobotViewer", "plots", "display", "check", "course"]
 
 
 def __getattr__(name: str) -> Any:
@@ -46,6 +48,9 @@ def __getattr__(name: str) -> Any:
     if name == "check":
         from .exercises import check
         return check
+    if name == "course":
+        import symoro.notebook.course as course
+        return course
     if name == "plots":
         import symoro.notebook.plots as plots  # not "from .": that asks this __getattr__
         return plots

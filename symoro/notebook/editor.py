@@ -388,6 +388,46 @@ class RobotEditor(widgets.VBox):
         self.cell(table, index, field).value = text
         return (table, index, field) not in self.errors
 
+    def set_table(self, columns: Any) -> bool:
+        """Type a whole geometric table into a new robot of its size; True if all was accepted.
+
+        ``columns`` maps fields of the geometric table (``"sigma"``, ``"alpha"``, ``"d"``,
+        ``"theta"``, ``"r"``…) to one entry per frame, each a number or the text a cell
+        reads.  The editor first starts a new serial robot with one joint per entry, so that
+        nothing of the previous robot survives a table that is wrong; then each cell is typed
+        in, as :meth:`set_cell` does.  Anything but a dict of columns of one length and of
+        known fields is refused with one message in the status line; a refused cell is red,
+        with its message in :attr:`errors`.
+
+        >>> editor = RobotEditor()
+        >>> editor.set_table({"sigma": [0, 1], "d": [0, "L1"]})
+        True
+        >>> editor.set_table([[0, 0, 0]]), editor.robot.nl
+        (False, 2)
+        >>> editor.set_table({"d": [0, "L2**"]}), list(editor.errors.values())
+        (False, ["d, frame 2: cannot parse 'L2**' at column 5: unexpected end of text"])
+        """
+        fields = {key[2] for key in self._cells if key[0] == "frame"}
+        if not isinstance(columns, Mapping) or not columns:
+            problem = "the table must be a dict of columns: {field: [one entry per frame]}"
+        elif unknown := sorted(set(map(str, columns)) - fields):
+            problem = (f"the geometric table has no field {', '.join(unknown)} "
+                       f"(its fields: {', '.join(sorted(fields))})")
+        elif not all(isinstance(c, (list, tuple)) for c in columns.values()) \
+                or len({len(c) for c in columns.values()}) != 1:
+            problem = "every column needs one entry per frame, the same number in each"
+        else:
+            problem = None
+        size = len(next(iter(columns.values()))) if problem is None else self.robot.nl
+        self.new(max(size, 1), name=self.robot.name)
+        if problem is not None or size == 0:
+            self.report(f"table: {problem or 'a robot needs at least one frame'}")
+            return False
+        for field, column in columns.items():
+            for j, text in enumerate(column, start=1):
+                self.set_cell("frame", j, field, str(text))
+        return not self.errors
+
     # -- editing ---------------------------------------------------------------------------
     def _name_changed(self, change: Mapping[str, Any]) -> None:
         if self._quiet:

@@ -12,7 +12,13 @@ What "equal" means depends on the expected value:
 - a number (int, float, NumPy scalar, a SymPy number): the answer is a real number within
   ``tol`` of it, relative to ``max(1, |expected|)``; ``True``/``False`` are not numbers here;
 - an array (NumPy array, list or tuple of numbers): same shape, every element within ``tol``;
-- a SymPy expression or matrix: same shape and ``simplify(answer - expected) == 0``;
+- a SymPy expression or matrix: same shape and the same value at random points, the
+  answer's symbols matched to the expected's by name (``Symbol("L1")`` is
+  ``Symbol("L1", real=True)``), so a formula counts by what it means, not how it is written;
+- a :class:`~symoro.robot.Robot`: the same motion — the tool (the last frame) at the same
+  place with its z axis on the same line, as a function of the joint variables, up to each
+  variable's sign and offset (:func:`~symoro.notebook.same_robot.same_motion`), so every
+  valid MDH table of the robot is right;
 - a string: the same text, ignoring case and surrounding spaces;
 - a set or frozenset: the same elements (strings compared as above);
 - a dict: the same keys, each value compared by these rules;
@@ -44,11 +50,14 @@ import numpy as np
 import sympy
 
 from symoro.core.equations import as_basic
+from symoro.notebook.same_robot import robot_mismatch, same_motion
+from symoro.robot import Robot
 
-__all__ = ["check", "is_right", "RIGHT", "NOT_YET"]
+__all__ = ["check", "check_form", "grade", "verdict", "is_right", "RIGHT", "NOT_YET", "WELL_FORMED"]
 
 RIGHT = "✔ right"
 NOT_YET = "✘ not yet"
+WELL_FORMED = "✔ well-formed"
 
 
 def _is_number(x: Any) -> bool:
@@ -88,10 +97,46 @@ def _same_sympy(answer: Any, expected: Any) -> bool:
     if isinstance(expected, sympy.MatrixBase):
         if not isinstance(answer, sympy.MatrixBase) or answer.shape != expected.shape:
             return False
-        return all(sympy.simplify(x - y) == 0 for x, y in zip(answer, expected, strict=True))
+        return all(_same_formula(x, y) for x, y in zip(answer, expected, strict=True))
     if not isinstance(answer, (sympy.Basic, int, float)) or isinstance(answer, bool):
         return False
-    return bool(sympy.simplify(as_basic(answer) - expected) == 0)
+    return _same_formula(answer, expected)
+
+
+def _by_name(answer: Any, expected: sympy.Basic) -> sympy.Basic:
+    """The answer with its symbols replaced by the expected's symbols of the same name: a
+    student's ``Symbol("L1")`` means the notebook's ``Symbol("L1", real=True)``."""
+    answer = as_basic(answer)
+    names = {s.name: s for s in expected.free_symbols if isinstance(s, sympy.Symbol)}
+    return answer.xreplace({s: names[s.name] for s in answer.free_symbols
+                            if isinstance(s, sympy.Symbol) and s.name in names})
+
+
+def _same_formula(answer: Any, expected: sympy.Basic, points: int = 6) -> bool:
+    """Equal by value at random points (names matched), not by how it is written: the
+    points are in [0.2, 1.8] (positive, so that lengths declared positive make sense), the
+    same for every run."""
+    expected = as_basic(expected)
+    difference = _by_name(answer, expected) - expected
+    if difference == 0:
+        return True
+    symbols = sorted(difference.free_symbols, key=str)
+    rng = np.random.default_rng(20261222)
+    for _ in range(points):
+        point = {s: sympy.Float(rng.uniform(0.2, 1.8), 30) for s in symbols}
+        error = complex(difference.xreplace(point).evalf(30))
+        scale = max(1.0, abs(complex(expected.xreplace(point).evalf(30))))
+        if not abs(error) <= 1e-9 * scale:
+            return False
+    return True
+
+
+def _foreign_symbols(answer: Any, expected: Any) -> list[str]:
+    """Names the student's formula uses that the expected one does not (``x`` for ``th1``)."""
+    if not isinstance(answer, (sympy.Basic, sympy.MatrixBase)):
+        return []
+    mine = {s.name for s in answer.free_symbols if isinstance(s, sympy.Symbol)}
+    return sorted(mine - {s.name for s in expected.free_symbols if isinstance(s, sympy.Symbol)})
 
 
 def _same_text(answer: Any, expected: str) -> bool:
@@ -112,6 +157,8 @@ def _compare(answer: Any, expected: Any, tol: float) -> bool:
         return _is_number(answer) and _close(answer, expected, tol)
     if isinstance(expected, (sympy.Basic, sympy.MatrixBase)):
         return _same_sympy(answer, expected)
+    if isinstance(expected, Robot):
+        return same_motion(answer, expected)
     if isinstance(expected, str):
         return _same_text(answer, expected)
     if isinstance(expected, (set, frozenset)):
@@ -189,6 +236,21 @@ def _mismatch(answer: Any, expected: Any) -> str | None:
     return None if ok else f"expected {want}, got {_kind(answer)}"
 
 
+def _what_is_wrong(answer: Any, expected: Any) -> str | None:
+    """What is wrong with an answer before its value: its kind, its shape, its joints (a
+    robot) or its symbols (a formula); None for a blank or an answer of the right form."""
+    if answer is None or answer is Ellipsis:
+        return None
+    if isinstance(expected, Robot):
+        return robot_mismatch(answer, expected)
+    why = _mismatch(answer, expected)
+    if why is None and isinstance(expected, (sympy.Basic, sympy.MatrixBase)):
+        foreign = _foreign_symbols(answer, expected)
+        if foreign:
+            return f"your formula uses {', '.join(foreign)}: write it with the notebook's names"
+    return why
+
+
 def is_right(answer: Any, expected: Any, *, tol: float = 1e-9) -> bool:
     """Whether ``answer`` equals ``expected`` by the rules of this module; never raises.
 
@@ -211,6 +273,80 @@ def is_right(answer: Any, expected: Any, *, tol: float = 1e-9) -> bool:
         return False
 
 
+def verdict(answer: Any, expected: Any, *, hint: str = "", tol: float = 1e-9) -> tuple[bool, str]:
+    """Whether ``answer`` is right, and what :func:`check` prints about it; never raises.
+
+    The one judgement behind the visible self-check (:func:`check`) and the graded test
+    (:func:`grade`), so that the two never disagree.
+
+    Returns
+    -------
+    right, message
+        ``(True, "✔ right")``, or ``(False, "✘ not yet: <what kind was expected, or the
+        hint>")``.
+
+    >>> verdict([1, 2], [1.0, 2.0])
+    (True, '✔ right')
+    >>> verdict(None, 2, hint="look at the torques")
+    (False, '✘ not yet: look at the torques')
+    """
+    if is_right(answer, expected, tol=tol):
+        return True, RIGHT
+    try:
+        why = _what_is_wrong(answer, expected)
+    except Exception:  # an answer whose shape cannot even be read: the hint
+        why = None
+    message = why or hint
+    return False, f"{NOT_YET}: {message}" if message else NOT_YET
+
+
+def grade(answer: Any, expected: Any, *, hint: str = "", tol: float = 1e-9) -> None:
+    """The graded test of an exercise: nothing if the answer is right, else AssertionError.
+
+    nbgrader's autograder gives a test cell its points when the cell raises nothing; the
+    notebooks call this in the cell's hidden-test region, right after the visible
+    :func:`check` of the same answer (the same :func:`verdict`).
+
+    Raises
+    ------
+    AssertionError
+        With the message :func:`check` prints.
+
+    >>> grade(2, 2)
+    >>> grade(None, 2, hint="look at the torques")
+    Traceback (most recent call last):
+    ...
+    AssertionError: ✘ not yet: look at the torques
+    """
+    right, message = verdict(answer, expected, hint=hint, tol=tol)
+    if not right:
+        raise AssertionError(message)
+
+
+def check_form(answer: Any, form: Any, *, hint: str) -> None:
+    """Print whether an answer has the form of the right one; for answers that the visible
+    self-check cannot judge without giving them away.
+
+    ``form`` has the kind, shape and (for a robot) joint types of the right answer, not its
+    values: the graded test, in nbgrader's hidden region, compares the answer itself.  Prints
+    ``✔ well-formed`` (not "right") or ``✘ not yet: <what kind was expected, or the hint>``;
+    never raises.
+
+    >>> check_form([1.0, 2.0, 0.5], [0.0, 0.0, 0.0], hint="three numbers")
+    ✔ well-formed: it is graded when you hand it in
+    >>> check_form(None, [0.0, 0.0, 0.0], hint="three numbers")
+    ✘ not yet: three numbers
+    """
+    try:
+        why = _what_is_wrong(answer, form)
+    except Exception:
+        why = "this answer cannot be read"
+    if answer is None or answer is Ellipsis or why:
+        print(f"{NOT_YET}: {why or hint}")
+        return
+    print(f"{WELL_FORMED}: it is graded when you hand it in")
+
+
 def check(answer: Any, expected: Any, *, hint: str, tol: float = 1e-9,
           explain: str = "") -> None:
     """Print ``✔ right`` (and ``explain``) or ``✘ not yet: <hint>``; never raises.
@@ -226,14 +362,8 @@ def check(answer: Any, expected: Any, *, hint: str, tol: float = 1e-9,
     tol : float
         Tolerance on numbers (see :func:`is_right`).
     explain : str
-        A sentence printed after ``✔ right`` (the reason, once the student has found it).
+        A sentence printed after ``✔ right`` (the reason, once the student has found it); it
+        is in the notebook's text, so it must not give the answer away.
     """
-    if is_right(answer, expected, tol=tol):
-        print(f"{RIGHT}: {explain}" if explain else RIGHT)
-        return
-    try:
-        why = _mismatch(answer, expected)
-    except Exception:  # an answer whose shape cannot even be read: the hint
-        why = None
-    message = why or hint
-    print(f"{NOT_YET}: {message}" if message else NOT_YET)
+    right, message = verdict(answer, expected, hint=hint, tol=tol)
+    print(f"{message}: {explain}" if right and explain else message)

@@ -1,5 +1,10 @@
 """Student versions of the tutorial notebooks: the solutions blanked, the outputs cleared.
 
+The student versions to hand out are now nbgrader's release (:mod:`symoro.notebook.course`,
+``make release``), which also removes the hidden tests: :func:`write_students` and
+:func:`student_notebook` are deprecated and go in the next release.  What stays is
+:func:`without_widget_state` (``make notebooks``).
+
 An exercise's answer is written, in the solution notebook, between two marker lines (the
 convention of nbgrader)::
 
@@ -47,6 +52,8 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import nbformat
+
+from symoro.deprecation import warn
 
 __all__ = ["BEGIN", "END", "StudentError", "blank_source", "solution_blocks", "student_notebook",
            "without_widget_state",
@@ -161,7 +168,18 @@ def without_widget_state(notebook: Any) -> bool:
 
 def student_notebook(notebook: Any, name: str = "notebook") -> Any:
     """A copy of an ``nbformat`` notebook, solutions blanked, code outputs and widget state
-    cleared."""
+    cleared.
+
+    .. deprecated::
+        The student versions are nbgrader's release, which also removes the hidden tests:
+        :func:`symoro.notebook.course.student_version`, :func:`symoro.notebook.course.release`
+        (``make release``).  This goes in the next release.
+    """
+    warn("symoro.notebook.student.student_notebook", "symoro.notebook.course.student_version")
+    return _blanked(notebook, name)
+
+
+def _blanked(notebook: Any, name: str) -> Any:
     student = copy.deepcopy(notebook)
     without_widget_state(student)
     for index, cell in enumerate(student.cells):
@@ -177,7 +195,14 @@ def student_notebook(notebook: Any, name: str = "notebook") -> Any:
 
 
 def write_students(source: str | Path = "notebooks", output: str | Path = "student") -> list[Path]:
-    """Write ``output/NN_*.ipynb`` for each ``source/NN_*.ipynb``; returns the files written."""
+    """Write ``output/NN_*.ipynb`` for each ``source/NN_*.ipynb``; returns the files written.
+
+    .. deprecated::
+        Use :func:`symoro.notebook.course.release` (``make release``); this goes in the next
+        release.
+    """
+    warn("symoro.notebook.student.write_students", "symoro.notebook.course.release "
+         "(make release)")
     source, output = Path(source), Path(output)
     files = sorted(source.glob("[0-9][0-9]_*.ipynb"))
     if not files:
@@ -187,7 +212,7 @@ def write_students(source: str | Path = "notebooks", output: str | Path = "stude
     for path in files:
         notebook = nbformat.read(path, as_version=4)
         target = output / path.name
-        nbformat.write(student_notebook(notebook, str(path)), target)
+        nbformat.write(_blanked(notebook, str(path)), target)
         written.append(target)
     return written
 

@@ -157,7 +157,8 @@ def test_write_students_and_the_command_line(tmp_path, capsys):
     cell.execution_count = 3
     _notebook(source / "00_first.ipynb", [nbformat.v4.new_markdown_cell("# Title"), cell])
     _notebook(source / "notes.ipynb", [])                    # not a tutorial: skipped
-    assert main([str(source), str(output)]) == 0
+    with pytest.warns(DeprecationWarning, match="symoro.notebook.course.release"):
+        assert main([str(source), str(output)]) == 0
     assert capsys.readouterr().out.strip().endswith("00_first.ipynb")
     assert sorted(p.name for p in output.iterdir()) == ["00_first.ipynb"]
     written = nbformat.read(output / "00_first.ipynb", as_version=4)
@@ -169,9 +170,11 @@ def test_write_students_and_the_command_line(tmp_path, capsys):
 
     bad = nbformat.v4.new_code_cell("### BEGIN SOLUTION\nanswer = 42")
     _notebook(source / "01_bad.ipynb", [bad])
-    assert main([str(source), str(output)]) == 1
+    with pytest.warns(DeprecationWarning):
+        assert main([str(source), str(output)]) == 1
     assert "01_bad.ipynb, cell 0, line 1" in capsys.readouterr().err
-    with pytest.raises(StudentError, match="no tutorial notebook"):
+    with pytest.raises(StudentError, match="no tutorial notebook"), \
+            pytest.warns(DeprecationWarning):
         write_students(tmp_path / "empty", output)
 
 
@@ -180,7 +183,8 @@ def test_make_student_on_the_tutorials(tmp_path):
     no marker and no output left, and every answer blanked."""
     nbformat = pytest.importorskip("nbformat")
     notebooks = Path(__file__).resolve().parents[2] / "notebooks"
-    written = write_students(notebooks, tmp_path)
+    with pytest.warns(DeprecationWarning):
+        written = write_students(notebooks, tmp_path)
     assert [p.name for p in written] == sorted(p.name for p in notebooks.glob("[0-9][0-9]_*.ipynb"))
     assert len(written) >= 8
     for path in written:
@@ -190,3 +194,110 @@ def test_make_student_on_the_tutorials(tmp_path):
         text = "\n".join(c.source for c in cells)
         assert "### BEGIN SOLUTION" not in text.replace("`### BEGIN SOLUTION`", ""), path.name
         assert text.count("...  # your answer") >= 2, path.name
+
+
+# -- the checks judge what the answer means (issue 19, item 2) --------------------------------
+
+def test_a_formula_counts_by_its_value_with_the_students_own_symbols():
+    from symoro.notebook.exercises import verdict
+
+    L1, th1 = sympy.symbols("L1 th1", real=True)
+    expected = L1 * sympy.cos(th1)
+    mine = sympy.Symbol("L1") * sympy.cos(sympy.Symbol("th1"))      # no real=True
+    assert is_right(mine, expected)
+    assert is_right(L1 * sympy.sin(th1 + sympy.pi / 2), expected)
+    assert not is_right(L1 * sympy.sin(th1), expected)
+    right, message = verdict(sympy.Symbol("x") * sympy.cos(th1), expected, hint="look")
+    assert not right and message == f"{NOT_YET}: your formula uses x: write it with the " \
+                                     "notebook's names"
+    assert is_right(sympy.Matrix([mine, 0]), sympy.Matrix([expected, 0]))
+
+
+def _arm(alpha=(0, 0, 0), d=(0, "L1", "L2"), r=(0, 0, "r3"), theta=("th1", "th2", 0),
+         sigma=(0, 0, 1)):
+    from symoro.notebook.editor import RobotEditor
+
+    editor = RobotEditor()
+    assert editor.set_table({"sigma": list(sigma), "alpha": list(alpha), "d": list(d),
+                             "theta": list(theta), "r": list(r)}), editor.errors
+    return editor.robot
+
+
+def test_a_robot_counts_by_its_motion_in_every_valid_convention():
+    scara = _arm()
+    polar = _arm(alpha=(0, "-pi/2", "pi/2"), d=(0, 0, 0), r=("L1", 0, "r3"))
+    # the issue's cases: each sign of the two right angles of the polar arm, a SCARA whose
+    # slide points down, an offset on a joint variable
+    for alpha in (("0", "pi/2", "-pi/2"), ("0", "pi/2", "pi/2"), ("0", "-pi/2", "-pi/2")):
+        assert is_right(_arm(alpha=alpha, d=(0, 0, 0), r=("L1", 0, "r3")), polar), alpha
+    assert is_right(_arm(alpha=(0, 0, "pi")), scara)
+    assert is_right(_arm(theta=("th1 + pi/2", "th2", 0)), scara)
+    assert is_right(_arm(r=(0, 0, "r3 + L1")), scara)
+    # wrong: the lengths swapped, the other robot, a length on the wrong axis
+    assert not is_right(_arm(d=(0, "L2", "L1")), scara)
+    assert not is_right(scara, polar) and not is_right(polar, scara)
+    assert not is_right(_arm(d=(0, "L1", 0), r=("L2", 0, "r3")), scara)
+
+
+@pytest.mark.parametrize("answer, says", [
+    (None, "look at the table"), ([0, 0, 1], "expected a robot (a table of parameters), "
+                                             "got a list"),
+    ("scara", "expected a robot (a table of parameters), got a str"),
+])
+def test_a_robot_answer_of_the_wrong_kind_is_told_so(answer, says, capsys):
+    check(answer, _arm(), hint="look at the table")
+    assert capsys.readouterr().out.strip() == f"{NOT_YET}: {says}"
+
+
+def test_a_robot_with_other_joints_is_told_which_the_statement_wants(capsys):
+    from symoro.notebook.editor import RobotEditor
+
+    editor = RobotEditor()
+    editor.set_table({"sigma": [0, 0]})
+    check(editor.robot, _arm(), hint="look")
+    assert capsys.readouterr().out.strip() == (
+        f"{NOT_YET}: expected a robot with 3 moving joints, got 2")
+    check(_arm(sigma=(0, 1, 0), theta=("th1", 0, "th3"), r=(0, "r2", 0)), _arm(), hint="look")
+    assert "expected joints of the types revolute, revolute, prismatic" in \
+        capsys.readouterr().out
+
+
+@pytest.mark.parametrize("table", [
+    [[0, 0, 1]],                                             # a list, not a dict of columns
+    {"sigma": [0, 0, 1], "d": [0, "L1"]},                    # columns of two lengths
+    {"sigma": [0, 0, 1], "d": [0, "L1", "L2**"]},            # an invalid cell
+    {"sigma": [0, 0, 1], "length": [0, 1, 2]},               # not a field of the table
+])
+def test_a_wrong_table_leaves_no_robot_of_an_earlier_one(table):
+    """07, Exercise 1: the editor kept its last valid robot, so a wrong table stayed right."""
+    from symoro.notebook.editor import RobotEditor
+
+    editor = RobotEditor()
+    assert editor.set_table({"sigma": [0, 0, 1], "d": [0, "L1", "L2"], "r": [0, 0, "r3"]})
+    right = editor.robot
+    assert not editor.set_table(table)
+    assert editor.robot != right and not is_right(editor.robot, right)
+
+
+def test_grade_raises_what_check_prints_and_check_form_judges_only_the_form(capsys):
+    from symoro.notebook.exercises import WELL_FORMED, check_form, grade
+
+    grade([1.0, 2.0], [1, 2])
+    with pytest.raises(AssertionError, match="expected 2 numbers, got a list of 3"):
+        grade([1, 2, 3], [1, 2])
+    check([1, 2, 3], [1, 2], hint="two")
+    assert capsys.readouterr().out.strip() == f"{NOT_YET}: expected 2 numbers, got a list of 3"
+    check_form([5.0, 6.0], [1, 2], hint="two numbers")
+    assert capsys.readouterr().out.startswith(WELL_FORMED)
+    check_form("ab", [1, 2], hint="two numbers")
+    assert capsys.readouterr().out.strip() == f"{NOT_YET}: expected 2 numbers, got a string"
+
+
+def test_a_stale_value_is_not_an_answer():
+    """The answer cells start with ``name = ...``: a cell that raises before the answer (or
+    an answer deleted) leaves the blank, not the value of an earlier run."""
+    namespace: dict = {"largest_gravity_joint": 2}            # right, from an earlier run
+    with pytest.raises(NameError):
+        exec("largest_gravity_joint = ...  # your answer\nlargest_gravity_joint = undefined",
+             namespace)
+    assert not is_right(namespace["largest_gravity_joint"], 2)

@@ -1,7 +1,9 @@
-"""The student versions of the tutorials (``make student``), executed.
+"""The student versions of the tutorials (nbgrader's release, ``make release``), executed.
 
 One test per tutorial (so ``pytest -n 2`` spreads them): the notebook's student version is
-made in memory, then run cell by cell in one kernel.  Every self-check cell must print
+made in memory by nbgrader's own preprocessors
+(:func:`symoro.notebook.course.student_version`), then run cell by cell in one kernel.
+Every self-check cell must print
 "✘ not yet" once per ``check(...)`` call and nothing must raise.  Right after it, the cells
 from the first answer cell since the previous self-check to this self-check are run again in
 the same kernel, each answer cell in its solution version: the self-check must now say
@@ -20,9 +22,11 @@ import pytest
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
+pytest.importorskip("nbgrader")
 
+from symoro.notebook.course import student_version  # noqa: E402
 from symoro.notebook.exercises import NOT_YET, RIGHT  # noqa: E402
-from symoro.notebook.student import BEGIN, END, solution_blocks, student_notebook  # noqa: E402
+from symoro.notebook.student import BEGIN, END, solution_blocks  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
@@ -69,7 +73,7 @@ def test_two_exercises_with_hints(path):
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_student_notebook_runs_blank_and_right_with_the_solution(path, monkeypatch):
     solution = nbformat.read(path, as_version=4)
-    student = student_notebook(solution, path.name)
+    student = student_version(solution)
     assert len(student.cells) == len(solution.cells)
     assert not any(line.strip() in (BEGIN, END) for c in student.cells
                    for line in c.source.splitlines())
@@ -96,7 +100,8 @@ def test_student_notebook_runs_blank_and_right_with_the_solution(path, monkeypat
             assert blank.count(NOT_YET) == calls and RIGHT not in blank, (index, blank)
             assert first is not None, f"cell {index}: a self-check with no answer before it"
             # the solution cells inserted back: the cells from the first answer to this
-            # self-check run again, each answer cell in its solution version
+            # self-check run again, each answer cell in its solution version, and the
+            # self-check with its hidden tests (which raise unless the answer is right)
             code = [k for k in range(first, index + 1) if student.cells[k].cell_type == "code"]
             for k in code:
                 again = _run(client, solution.cells[k].source, k)
@@ -121,7 +126,7 @@ def test_no_shipped_or_student_notebook_keeps_widget_state():
         notebook = nbformat.read(path, as_version=4)
         assert "widgets" not in notebook.metadata, path.name
         notebook.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": {}}
-        assert "widgets" not in student_notebook(notebook, path.name).metadata
+        assert "widgets" not in student_version(notebook).metadata
         assert without_widget_state(notebook) and not without_widget_state(notebook)
 
 
