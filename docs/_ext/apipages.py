@@ -389,8 +389,8 @@ def copy_notebooks(source: Path, out: Path) -> list[str]:
         *_heading("Tutorials", "="),
         "The tutorial notebooks of ``notebooks/``, shown with the outputs saved in them (the "
         "documentation build does not run them; the test suite does, under nbval).  "
-        "``make lab`` opens them in JupyterLab; ``make student`` writes the versions to hand "
-        "out.", "", ".. toctree::", "   :maxdepth: 1", "", toc, ""]))
+        "``make lab`` opens them in JupyterLab; ``make release`` writes the nbgrader course "
+        "and its student versions, ``make grade`` autogrades a class's submissions.", "", ".. toctree::", "   :maxdepth: 1", "", toc, ""]))
     return names
 
 

@@ -142,6 +142,20 @@ def _close_tree(widget: widgets.Widget) -> None:
     widget.close()
 
 
+def _table_problem(columns: Any, fields: set[str]) -> str | None:
+    """Why ``columns`` is not a geometric table of :meth:`RobotEditor.set_table`, or None."""
+    if not isinstance(columns, Mapping) or not columns:
+        return "the table must be a dict of columns: {field: [one entry per frame]}"
+    unknown = sorted(set(map(str, columns)) - fields)
+    if unknown:
+        return (f"the geometric table has no field {', '.join(unknown)} "
+                f"(its fields: {', '.join(sorted(fields))})")
+    if not all(isinstance(c, (list, tuple)) for c in columns.values()) \
+            or len({len(c) for c in columns.values()}) != 1:
+        return "every column needs one entry per frame, the same number in each"
+    return None
+
+
 class RobotEditor(widgets.VBox):
     """The parameter tables of a robot as editable cells (guide §5.4).
 
@@ -407,17 +421,7 @@ class RobotEditor(widgets.VBox):
         >>> editor.set_table({"d": [0, "L2**"]}), list(editor.errors.values())
         (False, ["d, frame 2: cannot parse 'L2**' at column 5: unexpected end of text"])
         """
-        fields = {key[2] for key in self._cells if key[0] == "frame"}
-        if not isinstance(columns, Mapping) or not columns:
-            problem = "the table must be a dict of columns: {field: [one entry per frame]}"
-        elif unknown := sorted(set(map(str, columns)) - fields):
-            problem = (f"the geometric table has no field {', '.join(unknown)} "
-                       f"(its fields: {', '.join(sorted(fields))})")
-        elif not all(isinstance(c, (list, tuple)) for c in columns.values()) \
-                or len({len(c) for c in columns.values()}) != 1:
-            problem = "every column needs one entry per frame, the same number in each"
-        else:
-            problem = None
+        problem = _table_problem(columns, {key[2] for key in self._cells if key[0] == "frame"})
         size = len(next(iter(columns.values()))) if problem is None else self.robot.nl
         self.new(max(size, 1), name=self.robot.name)
         if problem is not None or size == 0:
