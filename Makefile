@@ -13,12 +13,21 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[notebook,test,robots,docs,course]"
 	touch $(STAMP)
 
+# The student install: only what the notebooks need (the notebook extra), no test tools.
+LAB_VENV := .venv-student
+LAB_STAMP := $(LAB_VENV)/.installed
+$(LAB_STAMP): pyproject.toml
+	test -x $(LAB_VENV)/bin/python || $(PYTHON) -m venv $(LAB_VENV)
+	$(LAB_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(LAB_VENV)/bin/python -m pip install --quiet -e ".[notebook]"
+	touch $(LAB_STAMP)
+
 # Jupyter refuses to run as root without --allow-root (Docker, Colab and many lab images run
 # as root): given when make runs as root.
 ROOT_ARGS := $(if $(filter 0,$(shell id -u)),--allow-root)
 
-lab: $(STAMP)
-	$(BIN)/jupyter lab notebooks/ $(ROOT_ARGS) $(LAB_ARGS)
+lab: $(LAB_STAMP)
+	$(LAB_VENV)/bin/jupyter lab notebooks/ $(ROOT_ARGS) $(LAB_ARGS)
 
 # pytest on tests/ and the doctests of symoro/, the generated-code compile tests, the
 # tutorial notebooks under nbval, and the JupyterLab browser test (skipped without Chromium
@@ -80,4 +89,4 @@ dist: $(STAMP)
 	$(BIN)/twine check --strict dist/*
 
 clean:
-	rm -rf $(VENV) build dist *.egg-info docs/_build docs/_generated
+	rm -rf $(VENV) $(LAB_VENV) build dist *.egg-info docs/_build docs/_generated

@@ -1,7 +1,9 @@
 """`make lab`, the README's first command, serves the tutorials — also as root (issue 19).
 
 Jupyter refuses to start as root without ``--allow-root``; Docker images, Colab and many lab
-machines run as root, where `make lab` used to exit with status 2.
+machines run as root, where `make lab` used to exit with status 2.  `make lab` uses the
+student install (``.venv-student``: the ``notebook`` extra only), which it builds the first
+time: the test waits for the install too.
 """
 
 import os
@@ -16,10 +18,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-VENV = ROOT / ".venv" / "bin" / "jupyter"
-
-pytestmark = pytest.mark.skipif(shutil.which("make") is None or not VENV.exists(),
-                                reason="needs make and the venv of make (make test builds it)")
+pytestmark = pytest.mark.skipif(shutil.which("make") is None, reason="needs make")
 
 
 def _env() -> dict[str, str]:
@@ -35,7 +34,8 @@ def _dry_run() -> str:
 
 def test_the_lab_command_allows_root_exactly_when_it_runs_as_root():
     command = _dry_run()
-    assert "jupyter lab notebooks/" in command and command.endswith("--no-browser")
+    assert ".venv-student/bin/jupyter lab notebooks/" in command
+    assert command.endswith("--no-browser")
     assert ("--allow-root" in command) == (os.geteuid() == 0)
 
 
@@ -54,7 +54,7 @@ def test_make_lab_serves_the_notebooks():
                                start_new_session=True, env=_env())
     try:
         listing = None
-        deadline = time.monotonic() + 90
+        deadline = time.monotonic() + 900      # the student install, then the server
         while time.monotonic() < deadline and process.poll() is None:
             try:
                 url = f"http://127.0.0.1:{port}/api/contents"

@@ -62,13 +62,34 @@ def __getattr__(name: str) -> Any:
 
 def _viewer_missing(error: ModuleNotFoundError) -> type:
     """A stand-in for :class:`RobotViewer` when its dependencies are not installed: the
-    import line of a tutorial works, and making a viewer says what to install."""
-    reason = error.name
+    import line of a tutorial works, and a viewer cell shows one line that says what to
+    install instead of the scene (every method returns the stand-in, so ``viewer.show()``
+    or ``viewer.render_static()`` displays that line), never a traceback."""
+    note = (f"The 3-D view needs meshcat ({error.name} is not installed): "
+            "pip install meshcat, or pip install 'symoro[notebook]'")
 
     class RobotViewer:
+        """The 3-D viewer without meshcat: one line saying what to install."""
+
         def __init__(self, *args: Any, **kwargs: Any) -> None:
-            raise ImportError(f"RobotViewer needs meshcat ({reason} is missing): "
-                              "pip install 'symoro[notebook]' or pip install meshcat")
+            self.note = note
+
+        def __getattr__(self, name: str) -> Any:
+            if name.startswith("__"):
+                raise AttributeError(name)
+            return lambda *args, **kwargs: self
+
+        def __enter__(self) -> "RobotViewer":
+            return self
+
+        def __exit__(self, *exc: Any) -> None:
+            return None
+
+        def __repr__(self) -> str:
+            return self.note
+
+        def _repr_html_(self) -> str:
+            return f'<p class="symoro-viewer-missing"><em>{self.note}</em></p>'
 
     return RobotViewer
 

@@ -41,11 +41,18 @@ from typing import Any, Mapping
 
 import ipywidgets as widgets
 import traitlets
-from ipywidgets.widgets.widget_string import HTMLStyle, TextStyle
 
 from symoro.io.expr import ExpressionError, parse_expression
 from symoro.io.par import ParError, dumps_par, load_par, loads_par, read_text, save_par
 from symoro.notebook.display import format_value, robot_html
+from symoro.notebook.widgets_compat import (
+    HTMLStyle,
+    Snapshot,
+    TextStyle,
+    forget_upload,
+    tab,
+    uploaded,
+)
 from symoro.robot import (
     BASE_FIELDS,
     BASE_MOTION_FIELDS,
@@ -156,7 +163,7 @@ def _table_problem(columns: Any, fields: set[str]) -> str | None:
     return None
 
 
-class RobotEditor(widgets.VBox):
+class RobotEditor(Snapshot, widgets.VBox):
     """The parameter tables of a robot as editable cells (guide §5.4).
 
     Parameters
@@ -194,7 +201,7 @@ class RobotEditor(widgets.VBox):
         # are replaced while its selected_index stays 0, which is what loading a .par did.
         self._pages = tuple(widgets.Box(layout=widgets.Layout(width="100%"))
                             for _ in _TAB_TITLES)
-        self._tabs = widgets.Tab(children=self._pages, titles=_TAB_TITLES, selected_index=0)
+        self._tabs = tab(self._pages, _TAB_TITLES)
         self.children = (widgets.HTML(_CSS), self._header, self._summary, self._tabs,
                          self._status)
         self.add_class("symoro-editor")
@@ -275,10 +282,8 @@ class RobotEditor(widgets.VBox):
         return dumps_par(self.robot)
 
     def _uploaded(self, change: Mapping[str, Any]) -> None:
-        files = change["new"]
-        if not files:
-            return
-        if self._forgetting:
+        files = uploaded(change["new"])
+        if not files or self._forgetting:
             return
         item = files[0]
         data = bytes(item["content"])
@@ -287,7 +292,7 @@ class RobotEditor(widgets.VBox):
         # (it has content), so it is read again (e.g. to undo the edits).
         self._forgetting = True
         try:
-            self._upload.value = ({**item, "content": memoryview(b"")},)
+            forget_upload(self._upload, item)
         finally:
             self._forgetting = False
         try:
@@ -540,15 +545,12 @@ class RobotEditor(widgets.VBox):
             self._status.value = ("<div class='symoro-ok' style='color: #2ca02c'>"
                                   "&#x2714; valid</div>")
 
-    def _repr_mimebundle_(self, **kwargs: Any) -> Any:
-        # the tables as HTML too: what a notebook saved without widget state, opened without
-        # a kernel or untrusted, shows in place of the widget
-        bundle = super()._repr_mimebundle_(**kwargs)
-        if isinstance(bundle, dict):
-            bundle["text/html"] = (f"<div class='symoro-editor-snapshot'><p><i>The editor of "
-                                   f"{html.escape(self.robot.name)} (run the notebook to edit "
-                                   f"it)</i></p>{robot_html(self.robot)}</div>")
-        return bundle
+    def snapshot_html(self) -> str:
+        """The tables as HTML: what a notebook saved without widget state shows in place of
+        the editor, untrusted or without a kernel."""
+        return (f"<div class='symoro-editor-snapshot'><p><i>The editor of "
+                f"{html.escape(self.robot.name)} (run the notebook to edit it)</i></p>"
+                f"{robot_html(self.robot)}</div>")
 
     def report(self, message: str) -> None:
         """Show a message in the status line (load errors, viewer errors…)."""

@@ -48,6 +48,7 @@ from symoro.identification import base_robot
 from symoro.io.expr import ExpressionError, parse_expression
 from symoro.models import MENUS, ModelSpec, Option
 from symoro.notebook.display import model_html, ops_text
+from symoro.notebook.widgets_compat import Snapshot
 from symoro.robot import Robot
 
 __all__ = ["ModelMenu", "Option", "MENU", "available_entries", "parse_values"]
@@ -186,7 +187,7 @@ def _parameters(function: Callable[..., Any]) -> set[str]:
         return set()
 
 
-class ModelMenu(widgets.VBox):
+class ModelMenu(Snapshot, widgets.VBox):
     """Choose a model, compute it for the robot, read its equations and export its code.
 
     Parameters
@@ -545,17 +546,14 @@ class ModelMenu(widgets.VBox):
         self.code_view.value = (f"<pre style='font-size: 85%; line-height: 1.25'>"
                                 f"{html.escape(source)}</pre>")
 
-    def _repr_mimebundle_(self, **kwargs: Any) -> Any:
-        # the model shown as HTML too: what a notebook saved without widget state, opened
-        # without a kernel or untrusted, shows in place of the widget
-        bundle = super()._repr_mimebundle_(**kwargs)
-        if isinstance(bundle, dict):
-            shown = (model_html(self.model, max_equations=20) if self.model is not None
-                     else "<p>no model computed yet</p>")
-            bundle["text/html"] = (f"<div class='symoro-menu-snapshot'><p><i>The model menu "
-                                   f"of {html.escape(self.robot.name)} (run the notebook to "
-                                   f"choose a model)</i></p>{shown}</div>")
-        return bundle
+    def snapshot_html(self) -> str:
+        """The model shown, as HTML: what a notebook saved without widget state shows in
+        place of the menu, untrusted or without a kernel."""
+        shown = (model_html(self.model, max_equations=20) if self.model is not None
+                 else "<p>no model computed yet</p>")
+        return (f"<div class='symoro-menu-snapshot'><p><i>The model menu of "
+                f"{html.escape(self.robot.name)} (run the notebook to choose a model)</i></p>"
+                f"{shown}</div>")
 
     def __repr__(self) -> str:
         entry = self._entry.value

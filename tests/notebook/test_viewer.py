@@ -294,7 +294,8 @@ def test_server_dies_with_its_kernel():
 
 def test_without_meshcat_the_notebook_layer_imports_and_the_viewer_says_what_to_install():
     """A tutorial's import line works without meshcat (only the viewer needs it); making a
-    viewer then names what to install (issue 19, item 4: a first part)."""
+    viewer cell then shows one line naming what to install, and raises nothing (issue 19,
+    item 4)."""
     import subprocess
     import sys
 
@@ -304,11 +305,12 @@ def test_without_meshcat_the_notebook_layer_imports_and_the_viewer_says_what_to_
             "import symoro as sm\n"
             "robot = sm.robots.load('rx90')\n"
             "RobotEditor(robot), ModelMenu(robot)\n"
-            "try:\n"
-            "    RobotViewer(robot)\n"
-            "except ImportError as error:\n"
-            "    print(error)\n")
+            "viewer = RobotViewer(robot, {}, q={'th1': 0.3})\n"
+            "with viewer:\n"
+            "    print(viewer.render_static(height=300))\n"
+            "    print(viewer._repr_html_())\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 0, done.stderr
-    assert "RobotViewer needs meshcat" in done.stdout and "pip install" in done.stdout
+    line = "The 3-D view needs meshcat (meshcat is not installed): pip install meshcat"
+    assert done.stdout.count(line) == 2 and "<p" in done.stdout

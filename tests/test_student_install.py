@@ -1,0 +1,61 @@
+"""A student's install runs the course: ipywidgets 7.7 (what Colab ships), no meshcat, no
+Pinocchio and no C compiler (issue 19, item 4).
+
+A fresh virtual environment gets symoro (built from this tree) with only what running the
+notebooks needs — ipywidgets 7.7.1, matplotlib, ipykernel, and nbval to run them — and none of
+the developer install (no meshcat, Pinocchio, Playwright, ruff, mypy).  With a PATH that
+holds nothing but that environment (so no gcc), the notebook layer imports and notebooks 00,
+01 and 07, copied outside the repository, run under nbval without an error in any cell
+(``--nbval-lax``: their saved outputs show the 3-D scenes that meshcat draws, which this
+install replaces by a one-line note).  It needs the package index (or pip's cache).
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = ["00_quickstart.ipynb", "01_describe_a_robot.ipynb", "07_build_your_robot.ipynb"]
+STUDENT = ["ipywidgets==7.7.1", "matplotlib", "ipykernel", "nbval"]
+
+
+def _run(command: list[str], cwd: Path, env: dict[str, str], timeout: int = 900) -> str:
+    done = subprocess.run(command, cwd=cwd, env=env, capture_output=True, text=True,
+                          timeout=timeout)
+    assert done.returncode == 0, (f"{' '.join(command)} exited {done.returncode}:\n"
+                                  f"{done.stdout[-4000:]}\n{done.stderr[-3000:]}")
+    return done.stdout
+
+
+def test_notebooks_run_with_ipywidgets_7_without_meshcat_pinocchio_or_gcc(tmp_path: Path):
+    env = {key: value for key, value in os.environ.items()
+           if key not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME")}
+    env["PIP_DISABLE_PIP_VERSION_CHECK"] = "1"
+    venv = tmp_path / "venv"
+    _run([sys.executable, "-m", "venv", str(venv)], cwd=tmp_path, env=env)
+    python = venv / "bin" / "python"
+    _run([str(python), "-m", "pip", "install", "--quiet", str(ROOT), *STUDENT],
+         cwd=tmp_path, env=env)
+
+    student = {**env, "PATH": str(venv / "bin"), "HOME": str(tmp_path)}
+    work = tmp_path / "work"               # outside the repository: the installed symoro
+    work.mkdir()
+    for name in NOTEBOOKS:
+        shutil.copyfile(ROOT / "notebooks" / name, work / name)
+    probe = ("import importlib.util, shutil, ipywidgets\n"
+             "print(ipywidgets.__version__, shutil.which('gcc'), shutil.which('cc'),\n"
+             "      [m for m in ('meshcat', 'pinocchio', 'playwright', 'mypy')\n"
+             "       if importlib.util.find_spec(m)])\n"
+             "from symoro.notebook import ModelMenu, RobotEditor, RobotViewer, check\n"
+             "import symoro\n"
+             "print(symoro.__file__)\n"
+             "print(RobotViewer(symoro.robots.load('rx90')).render_static())\n")
+    out = _run([str(python), "-c", probe], cwd=work, env=student).splitlines()
+    assert out[0] == "7.7.1 None None []", out
+    assert Path(out[1]).resolve().is_relative_to(venv.resolve()), out
+    assert out[2].startswith("The 3-D view needs meshcat"), out
+    report = _run([str(python), "-m", "pytest", "--nbval-lax", "--nbval-current-env",
+                   "-p", "no:cacheprovider", "-q", *NOTEBOOKS], cwd=work, env=student)
+    assert " passed" in report and "failed" not in report, report[-2000:]
