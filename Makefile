@@ -53,7 +53,10 @@ test-fast: $(STAMP)
 
 # Re-execute the tutorials and save their outputs (what nbval compares against), without the
 # widgets' state: a saved editor or menu shows its HTML snapshot, not a widget without a kernel.
+# First, each notebook's install cell and (with a repository URL in pyproject.toml) its Colab
+# and Binder badges (symoro/notebook/badges.py).
 notebooks: $(STAMP)
+	$(BIN)/python -m symoro.notebook.badges
 	$(BIN)/jupyter nbconvert --to notebook --execute --inplace \
 		--ExecutePreprocessor.record_timing=False --ExecutePreprocessor.store_widget_state=False \
 		notebooks/*.ipynb

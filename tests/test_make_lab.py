@@ -11,6 +11,7 @@ import shutil
 import signal
 import socket
 import subprocess
+import tempfile
 import time
 import urllib.request
 from pathlib import Path
@@ -45,13 +46,16 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def test_make_lab_serves_the_notebooks():
+def _serves(cwd: Path, prefix: list[str] = (), env: dict[str, str] | None = None) -> float:
+    """Run ``make lab`` in ``cwd`` until JupyterLab lists the notebooks; the seconds it took
+    (the student install included, when it is not there yet)."""
     port = _free_port()
     args = (f"LAB_ARGS=--no-browser --port={port} --ip=127.0.0.1 "
             "--IdentityProvider.token= --ServerApp.password=")
-    process = subprocess.Popen(["make", "--no-print-directory", "lab", args], cwd=ROOT,
+    start = time.monotonic()
+    process = subprocess.Popen([*prefix, "make", "--no-print-directory", "lab", args], cwd=cwd,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                               start_new_session=True, env=_env())
+                               start_new_session=True, env=env or _env())
     try:
         listing = None
         deadline = time.monotonic() + 900      # the student install, then the server
@@ -67,6 +71,7 @@ def test_make_lab_serves_the_notebooks():
         assert listing is not None, f"make lab did not serve (status {process.poll()}): " \
                                     f"{output.decode(errors='replace')[-2000:]}"
         assert "00_" in listing and ".ipynb" in listing
+        return time.monotonic() - start
     finally:
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGTERM)
@@ -75,3 +80,28 @@ def test_make_lab_serves_the_notebooks():
             except subprocess.TimeoutExpired:
                 os.killpg(process.pid, signal.SIGKILL)
         process.stdout.close()
+
+
+def test_make_lab_serves_the_notebooks():
+    print(f"make lab served the notebooks after {_serves(ROOT):.0f} s")
+
+
+@pytest.mark.skipif(os.geteuid() != 0 or shutil.which("runuser") is None
+                    or shutil.which("git") is None,
+                    reason="needs root (to run as another user), runuser and git")
+def test_make_lab_on_a_fresh_clone_as_a_normal_user():
+    """A clone of this repository owned by ``nobody``: make lab builds its student install
+    and serves the notebooks without root's rights (and without --allow-root)."""
+    base = Path(tempfile.mkdtemp(prefix="symoro-lab-"))   # not under root's 0700 tmp
+    try:
+        clone, home = base / "clone", base / "home"
+        subprocess.run(["git", "clone", "--quiet", str(ROOT), str(clone)], check=True)
+        home.mkdir()
+        subprocess.run(["chown", "-R", "nobody:nogroup", str(base)], check=True)
+        base.chmod(0o755)
+        env = {**_env(), "HOME": str(home)}
+        took = _serves(clone, ["runuser", "-u", "nobody", "--"], env)
+        print(f"fresh clone to a served notebook, as nobody: {took:.0f} s")
+        assert (clone / ".venv-student" / ".installed").exists()
+    finally:
+        shutil.rmtree(base, ignore_errors=True)

@@ -77,6 +77,9 @@ MESH_COLOR = 0xC8C8C8
 MESH_OPACITY = 0.6
 ROOT = "symoro"  # under meshcat's own root, /meshcat
 SNAPSHOT_SIZE, SNAPSHOT_DPI = (5.6, 4.2), 80  # inches, dots per inch: a 448 x 336 picture
+# How much the picture enlarges the view box (matplotlib's zoom): more cuts the floor's corners
+# and the triads at the edge of the reach.
+SNAPSHOT_ZOOM = 1.2
 _UUID_NAMESPACE = uuid.UUID("5d1f2b9e-0c4e-4b7a-9a62-6f3e1d2c8b10")
 _CAMERA = (1.0, 1.0, 1.25)  # meshcat camera direction, three.js axes (x, height, -y)
 _Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])  # Rx(+90°)
@@ -602,7 +605,7 @@ class RobotScene:
         ax.set(xlim=(centre[0] - radius, centre[0] + radius),
                ylim=(centre[1] - radius, centre[1] + radius),
                zlim=(centre[2] - radius, centre[2] + radius))
-        ax.set_box_aspect((1, 1, 1), zoom=1.5)
+        ax.set_box_aspect((1, 1, 1), zoom=SNAPSHOT_ZOOM)
         ax.set_axis_off()
         buffer = io.BytesIO()
         figure.savefig(buffer, format="png", metadata={"Software": None})

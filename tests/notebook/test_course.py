@@ -29,6 +29,7 @@ from symoro.notebook.course import (  # noqa: E402
     release,
     write_course,
 )
+from tests.notebook.answers import answers, region, said  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = assignments(ROOT / "notebooks")
@@ -39,9 +40,9 @@ def _nbgrader(cell) -> dict:
     return cell.metadata.get("nbgrader", {})
 
 
-def _assigned(region: str) -> list[str]:
+def _assigned(solution: str) -> list[str]:
     names = []
-    for node in ast.parse(region).body:
+    for node in ast.parse(solution).body:
         targets = node.targets if isinstance(node, ast.Assign) else [getattr(node, "target",
                                                                               None)]
         for t in targets:
@@ -54,15 +55,14 @@ def _assigned(region: str) -> list[str]:
 def test_each_exercise_is_an_answer_cell_then_a_graded_test_cell(path):
     nb = nbformat.read(path, as_version=4)
     cells = nb.cells
-    answers = [i for i, c in enumerate(cells) if _nbgrader(c).get("solution")]
-    assert answers, "a tutorial without exercises"
-    for number, i in enumerate(answers, start=1):
+    answer_cells = [i for i, c in enumerate(cells) if _nbgrader(c).get("solution")]
+    assert answer_cells, "a tutorial without exercises"
+    for number, i in enumerate(answer_cells, start=1):
         meta = _nbgrader(cells[i])
         assert meta["grade_id"] == f"ex{number}_answer" and not meta["grade"]
-        before, region = cells[i].source.split("### BEGIN SOLUTION\n")
-        region = region.split("### END SOLUTION")[0]
+        before = cells[i].source.split("### BEGIN SOLUTION\n")[0]
         # every answer name is defined before the solution: the release's cell still runs
-        for name in _assigned(region):
+        for name in _assigned(region(cells[i])):
             assert re.search(rf"^{name} = \.\.\.", before, re.M), (path.name, name)
         test = next(c for c in cells[i + 1:] if _nbgrader(c).get("grade"))
         meta = _nbgrader(test)
@@ -85,29 +85,6 @@ def course(tmp_path_factory):
     return root
 
 
-def _region(cell) -> str:
-    return cell.source.split("### BEGIN SOLUTION\n")[1].split("### END SOLUTION")[0]
-
-
-def _answers(cell) -> list[str]:
-    """The values an answer cell's solution assigns, as texts a leak would show: the numbers
-    (but 0 and ±1, which every hint has), the strings, each value's source."""
-    found = []
-    region = _region(cell)
-    for node in ast.parse(region).body:
-        value = getattr(node, "value", None)
-        if value is None:
-            continue
-        found.append(ast.get_source_segment(region, value))
-        for leaf in ast.walk(value):
-            if isinstance(leaf, ast.Constant) and isinstance(leaf.value, str):
-                found.append(leaf.value)
-            elif isinstance(leaf, ast.Constant) and isinstance(leaf.value, (int, float)) \
-                    and abs(leaf.value) not in (0, 1):
-                found += {repr(leaf.value), f"{leaf.value:g}"}
-    return [f for f in found if len(f) > 1 or f.isdigit()]
-
-
 def _check_texts(source: str) -> list[str]:
     """The hint= and explain= texts of the checks of a cell (their literal parts)."""
     texts = []
@@ -119,10 +96,6 @@ def _check_texts(source: str) -> list[str]:
                     texts += [c.value for c in ast.walk(keyword.value)
                               if isinstance(c, ast.Constant) and isinstance(c.value, str)]
     return texts
-
-
-def _said(value: str, text: str) -> bool:
-    return re.search(rf"(?<![\w.]){re.escape(value)}(?![\w.])", text) is not None
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
@@ -145,12 +118,12 @@ def test_release_gives_no_answer_away(course, path):
             statement.append(cell.source)
         if not _nbgrader(cell).get("solution"):
             continue
-        for line in _region(cell).splitlines():
+        for line in region(cell).splitlines():
             code = line.split("#")[0].strip()
             if len(code) > 8 and code in flat:
                 leaks.append(code)
         given = "\n".join(statement)
-        leaks += [v for v in _answers(cell) if _said(v, texts) and not _said(v, given)]
+        leaks += [v for v in answers(cell) if said(v, texts) and not said(v, given)]
         statement = []
     assert not leaks, f"{path.name}: the release shows {leaks}"
 

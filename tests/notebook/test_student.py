@@ -27,6 +27,7 @@ pytest.importorskip("nbgrader")
 from symoro.notebook.course import student_version  # noqa: E402
 from symoro.notebook.exercises import NOT_YET, RIGHT  # noqa: E402
 from symoro.notebook.student import BEGIN, END, solution_blocks  # noqa: E402
+from tests.notebook.answers import answers, said  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
@@ -107,6 +108,10 @@ def test_student_notebook_runs_blank_and_right_with_the_solution(path, monkeypat
                 again = _run(client, solution.cells[k].source, k)
             text = _text(again)
             assert text.count(RIGHT) == calls and NOT_YET not in text, (index, text)
+            # "✔ right" gives away no answer of another exercise
+            others = [v for k, c in enumerate(solution.cells) if not first <= k <= index
+                      and solution_blocks(c.source) for v in answers(c)]
+            assert not [v for v in others if said(v, text)], (index, text)
             for k in code[:-1]:                     # and the student's blanks again
                 if solution_blocks(solution.cells[k].source):
                     _run(client, student.cells[k].source, k)
