@@ -100,7 +100,8 @@ def test_make_lab_on_a_fresh_clone_as_a_normal_user():
         subprocess.run(["chown", "-R", "nobody:nogroup", str(base)], check=True)
         base.chmod(0o755)
         env = {**_env(), "HOME": str(home)}
-        took = _serves(clone, ["runuser", "-u", "nobody", "--"], env)
+        # runuser gives the user its own HOME (/nonexistent for nobody): pass this one on
+        took = _serves(clone, ["runuser", "-u", "nobody", "--", "env", f"HOME={home}"], env)
         print(f"fresh clone to a served notebook, as nobody: {took:.0f} s")
         assert (clone / ".venv-student" / ".installed").exists()
     finally:
