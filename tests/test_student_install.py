@@ -7,8 +7,8 @@ the developer install (no meshcat, Pinocchio, Playwright, ruff, mypy).  With a P
 holds nothing but that environment (so no gcc), the notebook layer imports and notebooks 00,
 01, 03 and 07, copied outside the repository, run under nbval without an error in any cell
 (``--nbval-lax``: their saved outputs show the 3-D scenes that meshcat draws, which this
-install replaces by a one-line note; 03's comparison with Pinocchio says it is skipped).
-It needs the package index (or pip's cache).
+install replaces by the picture of the frames and a one-line note; 03's comparison with
+Pinocchio says it is skipped).  It needs the package index (or pip's cache).
 """
 
 import os
@@ -53,11 +53,12 @@ def test_notebooks_run_with_ipywidgets_7_without_meshcat_pinocchio_or_gcc(tmp_pa
              "from symoro.notebook import ModelMenu, RobotEditor, RobotViewer, check\n"
              "import symoro\n"
              "print(symoro.__file__)\n"
-             "print(RobotViewer(symoro.robots.load('rx90')).render_static())\n")
+             "shown = RobotViewer(symoro.robots.load('rx90'), symoro.robots.values('rx90'))\n"
+             "print(shown.render_static().data.rsplit('<em>', 1)[1])\n")
     out = _run([str(python), "-c", probe], cwd=work, env=student).splitlines()
     assert out[0] == "7.7.1 None None []", out
     assert Path(out[1]).resolve().is_relative_to(venv.resolve()), out
-    assert out[2].startswith("The 3-D view needs meshcat"), out
+    assert out[2].startswith("the 3-D view needs meshcat"), out
     report = _run([str(python), "-m", "pytest", "--nbval-lax", "--nbval-current-env",
                    "-p", "no:cacheprovider", "-q", *NOTEBOOKS], cwd=work, env=student)
     assert " passed" in report and "failed" not in report, report[-2000:]

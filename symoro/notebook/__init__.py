@@ -65,8 +65,9 @@ def _viewer_missing(error: ModuleNotFoundError) -> type:
     import line of a tutorial works, and a viewer cell shows one line that says what to
     install instead of the scene (every method returns the stand-in, so ``viewer.show()``
     or ``viewer.render_static()`` displays that line), never a traceback."""
-    note = (f"The 3-D view needs meshcat ({error.name} is not installed): "
-            "pip install meshcat, or pip install 'symoro[notebook]'")
+    # (without meshcat alone the real viewer imports and draws its picture: see .scene)
+    note = (f"The 3-D viewer needs {error.name}, which is not installed: "
+            "pip install 'symoro[notebook]'")
 
     class RobotViewer:
         """The 3-D viewer without meshcat: one line saying what to install."""

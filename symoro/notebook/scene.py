@@ -48,12 +48,21 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
 
-import meshcat
-import meshcat.animation as ma
-import meshcat.geometry as g
 import numpy as np
 import sympy
-import umsgpack
+
+try:   # the 3-D scene; without it, only the picture (matplotlib) of the same frames
+    import meshcat
+    import meshcat.animation as ma
+    import meshcat.geometry as g
+    import umsgpack
+except ModuleNotFoundError as missing:   # the student install without meshcat
+    meshcat = ma = g = umsgpack = None  # type: ignore[assignment]
+    MESHCAT_MISSING: str | None = (f"the 3-D view needs meshcat ({missing.name} is not "
+                                   "installed): pip install meshcat, or pip install "
+                                   "'symoro[notebook]'")
+else:
+    MESHCAT_MISSING = None
 
 from symoro.core.frames import mdh_matrix
 from symoro.io.urdf import UrdfError, UrdfVisual, resolve_mesh
@@ -149,8 +158,14 @@ class SceneRecorder:
             self.server.send(data["type"], data.get("path", ""), packed)
 
 
+def _need_meshcat() -> None:
+    if MESHCAT_MISSING is not None:
+        raise ViewerError(MESHCAT_MISSING)
+
+
 def scene_html(commands: Iterable[bytes], title: str = "symoro") -> str:
     """A self-contained HTML page: meshcat's three.js viewer and the packed commands."""
+    _need_meshcat()
     script = Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
     blobs = json.dumps([base64.b64encode(c).decode("ascii") for c in commands])
     return (
@@ -322,9 +337,10 @@ def urdf_visuals(mapping: UrdfMapping,
     return out
 
 
-_MESH_READERS = {".stl": lambda path: g.StlMeshGeometry.from_stream(
-                     io.BytesIO(stl_with_normals(path))),  # zero normals would draw black
-                 ".dae": g.DaeMeshGeometry.from_file, ".obj": g.ObjMeshGeometry.from_file}
+_MESH_READERS = {} if g is None else {
+    ".stl": lambda path: g.StlMeshGeometry.from_stream(
+        io.BytesIO(stl_with_normals(path))),  # zero normals would draw black
+    ".dae": g.DaeMeshGeometry.from_file, ".obj": g.ObjMeshGeometry.from_file}
 
 
 def _visual_geometry(item: FrameVisual) -> tuple[Any, np.ndarray]:
@@ -354,7 +370,9 @@ class RobotScene:
 
     def __init__(self) -> None:
         self.recorder = SceneRecorder()
-        self.vis = meshcat.Visualizer(window=self.recorder)
+        # without meshcat the scene keeps its numbers only: its picture, not its 3-D view
+        self.vis: Any = (meshcat.Visualizer(window=self.recorder) if MESHCAT_MISSING is None
+                         else None)
         self.robot: Robot | None = None
         self.scale = 1.0
         self.size = 1.0
@@ -386,7 +404,8 @@ class RobotScene:
         size = max(reach, longest)
         self.size = size if size > 1e-9 else 1.0
         self.scale = scale if scale is not None else 0.22 * self.size
-        self._draw()
+        if self.vis is not None:
+            self._draw()
         self.update(q)
         self._camera(origins)
 
@@ -473,6 +492,8 @@ class RobotScene:
     def show_meshes(self, meshes: bool = True) -> None:
         """Show the URDF visuals (``True``, "meshes") or only the frames (``False``)."""
         self.meshes = bool(meshes)
+        if self.vis is None:
+            return
         for path in self.visual_paths():
             self.vis[path].set_property("visible", self.meshes)
 
@@ -529,6 +550,8 @@ class RobotScene:
         radius = max(float(np.max(np.linalg.norm(origins - centre, axis=1))) + self.scale,
                      0.25 * self.size, 1e-3)
         self.view_centre, self.view_radius = centre, radius  # the picture frames it alike
+        if self.vis is None:
+            return
         shift = np.eye(4)
         shift[:3, 3] = -centre
         self.vis.set_transform(shift)
@@ -555,12 +578,15 @@ class RobotScene:
     def update(self, q: Mapping[str, Any]) -> None:
         """Move the scene to the joint values ``q``."""
         self.q = dict(q)
+        if self.vis is None:
+            return
         for path, T in self.node_transforms(q).items():
             self._path(path).set_transform(T)
 
     def animate(self, configurations: Sequence[Mapping[str, float]], fps: float = 25.0,
                 repetitions: int = 1) -> None:
         """Store the configurations as a meshcat animation clip (live and static views)."""
+        _need_meshcat()
         animation = ma.Animation(default_framerate=max(1, int(round(fps))))
         for k, q in enumerate(configurations):
             with animation.at_frame(self.vis, k) as frame:

@@ -59,6 +59,7 @@ from IPython.display import HTML
 
 from symoro.io.urdf_mdh import UrdfMapping
 from symoro.notebook.scene import (
+    MESHCAT_MISSING,
     RobotScene,
     ViewerError,
     frame_geometry,
@@ -382,8 +383,13 @@ class RobotViewer:
         ``image/png``): what a notebook that is not trusted shows (JupyterLab removes the
         iframe of an untrusted HTML output).
         """
-        page = self.static_html().replace("&", "&amp;").replace('"', "&quot;")
         png = self.snapshot_png()
+        if MESHCAT_MISSING is not None:   # the picture, and what to install for the 3-D view
+            html = (_over_picture("", png, height, self.robot.name, "symoro-viewer")
+                    + f'<p class="symoro-viewer-note"><em>{_attribute(MESHCAT_MISSING)}'
+                    "</em></p>")
+            return StaticScene(html, png, self.robot.name)
+        page = self.static_html().replace("&", "&amp;").replace('"', "&quot;")
         html = _over_picture(f'<iframe srcdoc="{page}" style="grid-area: 1 / 1; width: 100%; '
                              f'height: {height}px; border: none"></iframe>', png, height,
                              self.robot.name, "symoro-viewer")
@@ -391,6 +397,8 @@ class RobotViewer:
 
     def start(self) -> "RobotViewer":
         """Start the meshcat server (once) and send it the scene."""
+        if MESHCAT_MISSING is not None:
+            raise ViewerError(MESHCAT_MISSING)
         if self.server is None or not self.server.running:
             self.server = MeshcatServer()
             self.scene.recorder.server = self.server
@@ -495,8 +503,11 @@ class RobotViewer:
         ``connection`` chooses how the page reaches the kernel's meshcat server (see
         :meth:`frame_url`): through the Jupyter server by default when it can.  The output
         also holds a PNG picture of the scene as it is now, shown where the widget cannot be
-        (a saved notebook opened without its kernel).
+        (a saved notebook opened without its kernel).  Without meshcat it is
+        :meth:`render_static`'s picture, with a line saying what to install.
         """
+        if MESHCAT_MISSING is not None:
+            return self.render_static(height)
         url = self.frame_url(connection)
         png = self.snapshot_png()
         # saved with the widget's state: a notebook reopened trusted but without its kernel
@@ -531,6 +542,9 @@ class RobotViewer:
         :meth:`render_static` afterwards shows it with the viewer's play controls.
         """
         steps = self._steps(trajectory)
+        if MESHCAT_MISSING is not None:   # no scene to animate: the picture shows the end
+            self.set_configuration(steps[-1])
+            return
         self.animate(steps, fps=1.0 / dt)
         if self.server is not None and self.server.running:
             for row in steps:

@@ -292,10 +292,10 @@ def test_server_dies_with_its_kernel():
     assert not _alive(pid)
 
 
-def test_without_meshcat_the_notebook_layer_imports_and_the_viewer_says_what_to_install():
-    """A tutorial's import line works without meshcat (only the viewer needs it); making a
-    viewer cell then shows one line naming what to install, and raises nothing (issue 19,
-    item 4)."""
+def test_without_meshcat_the_viewer_shows_its_picture_and_says_what_to_install():
+    """A tutorial's import line works without meshcat (only the 3-D view needs it): a viewer
+    cell shows the picture of the frames (matplotlib) and one line naming what to install,
+    and raises nothing; starting a live server says what is missing (issue 19, item 4)."""
     import subprocess
     import sys
 
@@ -305,12 +305,21 @@ def test_without_meshcat_the_notebook_layer_imports_and_the_viewer_says_what_to_
             "import symoro as sm\n"
             "robot = sm.robots.load('rx90')\n"
             "RobotEditor(robot), ModelMenu(robot)\n"
-            "viewer = RobotViewer(robot, {}, q={'th1': 0.3})\n"
-            "with viewer:\n"
-            "    print(viewer.render_static(height=300))\n"
-            "    print(viewer._repr_html_())\n")
+            "with RobotViewer(robot, sm.robots.values('rx90'), q={'th2': 0.5}) as viewer:\n"
+            "    for shown in (viewer.render_static(height=300), viewer.show()):\n"
+            "        print(shown.png.startswith(b'\\x89PNG'),\n"
+            "              'needs meshcat' in shown.data,\n"
+            "              'data:image/png;base64,' in shown.data)\n"
+            "    viewer.play({'th1': [0.0, 0.4]})\n"
+            "    print(viewer.q['th1'])\n"
+            "    try:\n"
+            "        viewer.start()\n"
+            "    except Exception as error:\n"
+            "        print(type(error).__name__, error)\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 0, done.stderr
-    line = "The 3-D view needs meshcat (meshcat is not installed): pip install meshcat"
-    assert done.stdout.count(line) == 2 and "<p" in done.stdout
+    lines = done.stdout.splitlines()
+    assert lines[:3] == ["True True True", "True True True", "0.4"], lines
+    assert lines[3] == ("ViewerError the 3-D view needs meshcat (meshcat is not installed): "
+                        "pip install meshcat, or pip install 'symoro[notebook]'")
