@@ -5,7 +5,8 @@ A fresh virtual environment gets symoro (built from this tree) with only what ru
 notebooks needs — ipywidgets 7.7.1, matplotlib, ipykernel, and nbval to run them — and none of
 the developer install (no meshcat, Pinocchio, Playwright, ruff, mypy).  With a PATH that
 holds nothing but that environment (so no gcc), the notebook layer imports and notebooks 00,
-01, 03 and 07, copied outside the repository, run under nbval without an error in any cell
+01, 03, 05 (whose models fall back from C to NumPy with one line) and 07, copied outside
+the repository, run under nbval without an error in any cell
 (``--nbval-lax``: their saved outputs show the 3-D scenes that meshcat draws, which this
 install replaces by the picture of the frames and a one-line note; 03's comparison with
 Pinocchio says it is skipped).  It needs the package index (or pip's cache).
@@ -19,7 +20,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ["00_quickstart.ipynb", "01_describe_a_robot.ipynb", "03_dynamics.ipynb",
-             "07_build_your_robot.ipynb"]
+             "05_flexible_floating_mobile.ipynb", "07_build_your_robot.ipynb"]
 STUDENT = ["ipywidgets==7.7.1", "matplotlib", "ipykernel", "nbval"]
 
 
