@@ -9,9 +9,12 @@ holds nothing but that environment (so no gcc), the notebook layer imports and n
 the repository, run under nbval without an error in any cell
 (``--nbval-lax``: their saved outputs show the 3-D scenes that meshcat draws, which this
 install replaces by the picture of the frames and a one-line note; 03's comparison with
-Pinocchio says it is skipped).  It needs the package index (or pip's cache).
+Pinocchio says it is skipped); 06, which needs Pinocchio and example-robot-data throughout,
+stops at its first cell with one line saying what to install.  It needs the package index
+(or pip's cache).
 """
 
+import json
 import os
 import shutil
 import subprocess
@@ -63,3 +66,14 @@ def test_notebooks_run_with_ipywidgets_7_without_meshcat_pinocchio_or_gcc(tmp_pa
     report = _run([str(python), "-m", "pytest", "--nbval-lax", "--nbval-current-env",
                    "-p", "no:cacheprovider", "-q", *NOTEBOOKS], cwd=work, env=student)
     assert " passed" in report and "failed" not in report, report[-2000:]
+
+    # 06 needs Pinocchio and example-robot-data from its start: it stops there, saying so
+    first = next(c for c in json.loads((ROOT / "notebooks" / "06_urdf_to_mdh.ipynb")
+                                       .read_text(encoding="utf-8"))["cells"]
+                 if "def installed(" in "".join(c["source"]))
+    (work / "first_cell.py").write_text("".join(first["source"]), encoding="utf-8")
+    done = subprocess.run([str(python), "first_cell.py"], cwd=work, env=student,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0 and done.stderr.strip() == (
+        "This notebook needs pin and example-robot-data, which the student install leaves "
+        'out: pip install pin "symoro[robots]"'), done.stderr[-2000:]
