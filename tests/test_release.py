@@ -8,12 +8,12 @@ package data left out of the wheel, a dependency missing from ``pyproject.toml``
 README that needs more than the base install.  It needs the package index (or pip's cache).
 """
 
-import os
 import re
-import subprocess
 import sys
 import tomllib
 from pathlib import Path
+
+from tests.venvs import fresh_venv, isolated_env, run
 
 ROOT = Path(__file__).resolve().parents[1]
 MARK = "<!-- tour: base install -->"
@@ -25,14 +25,6 @@ def tour_blocks() -> list[str]:
     return re.findall(re.escape(MARK) + r"\s*```python\n(.*?)```", text, flags=re.S)
 
 
-def _run(command: list[str], cwd: Path, env: dict[str, str], timeout: int = 600) -> str:
-    done = subprocess.run(command, cwd=cwd, env=env, capture_output=True, text=True,
-                          timeout=timeout)
-    assert done.returncode == 0, (f"{' '.join(command)} exited {done.returncode}:\n"
-                                  f"{done.stdout[-2000:]}\n{done.stderr[-3000:]}")
-    return done.stdout
-
-
 def test_the_readme_marks_a_tour() -> None:
     blocks = tour_blocks()
     assert len(blocks) >= 2, f"the README has {len(blocks)} blocks marked {MARK}"
@@ -40,19 +32,16 @@ def test_the_readme_marks_a_tour() -> None:
 
 
 def test_wheel_in_a_fresh_venv_runs_the_tour(tmp_path: Path) -> None:
-    env = {key: value for key, value in os.environ.items()
-           if key not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME")}
-    env["PIP_DISABLE_PIP_VERSION_CHECK"] = "1"
+    env = isolated_env()
 
     wheels = tmp_path / "wheels"
-    _run([sys.executable, "-m", "build", "--wheel", "--outdir", str(wheels), str(ROOT)],
+    run([sys.executable, "-m", "build", "--wheel", "--outdir", str(wheels), str(ROOT)],
          cwd=ROOT, env=env)
     (wheel,) = wheels.glob("symoro-*.whl")
 
     venv = tmp_path / "venv"
-    _run([sys.executable, "-m", "venv", str(venv)], cwd=tmp_path, env=env)
-    python = venv / "bin" / "python"
-    _run([str(python), "-m", "pip", "install", "--quiet", str(wheel)], cwd=tmp_path, env=env)
+    python = fresh_venv(venv, env)
+    run([str(python), "-m", "pip", "install", "--quiet", str(wheel)], cwd=tmp_path, env=env)
 
     work = tmp_path / "work"  # outside the repository: the installed package is imported
     work.mkdir()
@@ -61,7 +50,7 @@ def test_wheel_in_a_fresh_venv_runs_the_tour(tmp_path: Path) -> None:
                       "import symoro\n"
                       "print('SYMORO_FILE', symoro.__file__)\n"
                       "print('SYMORO_VERSION', symoro.__version__)\n", encoding="utf-8")
-    out = _run([str(python), str(script)], cwd=work, env=env)
+    out = run([str(python), str(script)], cwd=work, env=env)
 
     found = dict(line.split(" ", 1) for line in out.splitlines()
                  if line.startswith(("SYMORO_FILE ", "SYMORO_VERSION ")))

@@ -15,11 +15,11 @@ stops at its first cell with one line saying what to install.  It needs the pack
 """
 
 import json
-import os
 import shutil
 import subprocess
-import sys
 from pathlib import Path
+
+from tests.venvs import fresh_venv, isolated_env, run
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ["00_quickstart.ipynb", "01_describe_a_robot.ipynb", "03_dynamics.ipynb",
@@ -27,22 +27,11 @@ NOTEBOOKS = ["00_quickstart.ipynb", "01_describe_a_robot.ipynb", "03_dynamics.ip
 STUDENT = ["ipywidgets==7.7.1", "matplotlib", "ipykernel", "nbval"]
 
 
-def _run(command: list[str], cwd: Path, env: dict[str, str], timeout: int = 900) -> str:
-    done = subprocess.run(command, cwd=cwd, env=env, capture_output=True, text=True,
-                          timeout=timeout)
-    assert done.returncode == 0, (f"{' '.join(command)} exited {done.returncode}:\n"
-                                  f"{done.stdout[-4000:]}\n{done.stderr[-3000:]}")
-    return done.stdout
-
-
 def test_notebooks_run_with_ipywidgets_7_without_meshcat_pinocchio_or_gcc(tmp_path: Path):
-    env = {key: value for key, value in os.environ.items()
-           if key not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME")}
-    env["PIP_DISABLE_PIP_VERSION_CHECK"] = "1"
+    env = isolated_env()
     venv = tmp_path / "venv"
-    _run([sys.executable, "-m", "venv", str(venv)], cwd=tmp_path, env=env)
-    python = venv / "bin" / "python"
-    _run([str(python), "-m", "pip", "install", "--quiet", str(ROOT), *STUDENT],
+    python = fresh_venv(venv, env)
+    run([str(python), "-m", "pip", "install", "--quiet", str(ROOT), *STUDENT],
          cwd=tmp_path, env=env)
 
     student = {**env, "PATH": str(venv / "bin"), "HOME": str(tmp_path)}
@@ -59,11 +48,11 @@ def test_notebooks_run_with_ipywidgets_7_without_meshcat_pinocchio_or_gcc(tmp_pa
              "print(symoro.__file__)\n"
              "shown = RobotViewer(symoro.robots.load('rx90'), symoro.robots.values('rx90'))\n"
              "print(shown.render_static().data.rsplit('<em>', 1)[1])\n")
-    out = _run([str(python), "-c", probe], cwd=work, env=student).splitlines()
+    out = run([str(python), "-c", probe], cwd=work, env=student).splitlines()
     assert out[0] == "7.7.1 None None []", out
     assert Path(out[1]).resolve().is_relative_to(venv.resolve()), out
     assert out[2].startswith("the 3-D view needs meshcat"), out
-    report = _run([str(python), "-m", "pytest", "--nbval-lax", "--nbval-current-env",
+    report = run([str(python), "-m", "pytest", "--nbval-lax", "--nbval-current-env",
                    "-p", "no:cacheprovider", "-q", *NOTEBOOKS], cwd=work, env=student)
     assert " passed" in report and "failed" not in report, report[-2000:]
 

@@ -32,6 +32,8 @@ from typing import Any
 
 import nbformat
 
+from symoro.notebook.course import assignments
+
 __all__ = ["BADGES_TAG", "SETUP_TAG", "repository_url", "badges", "setup_source",
            "update_notebook", "update_notebooks"]
 
@@ -82,7 +84,8 @@ def update_notebook(notebook: Any, url: str | None, path: str) -> bool:
     """Put the badge cell (if any) and the install cell first; True if anything changed."""
     before = [(c.cell_type, c.source) for c in notebook.cells]
     cells = [c for c in notebook.cells if not (_tagged(c, BADGES_TAG) or _tagged(c, SETUP_TAG))]
-    kept = {c.source: c for c in notebook.cells}      # the same cells keep their ids
+    # the same cells keep their ids
+    kept = {c.source: c for c in notebook.cells if c not in cells}
     top = []
     markdown = badges(url, path)
     if markdown is not None:
@@ -101,7 +104,7 @@ def update_notebooks(notebooks: Path, pyproject: Path) -> list[Path]:
     url = repository_url(pyproject)
     root = Path(pyproject).resolve().parent
     changed = []
-    for file in sorted(Path(notebooks).glob("[0-9][0-9]_*.ipynb")):
+    for file in assignments(notebooks):
         notebook = nbformat.read(file, as_version=4)
         if update_notebook(notebook, url, file.resolve().relative_to(root).as_posix()):
             nbformat.write(notebook, file)

@@ -48,6 +48,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
+from symoro.notebook.student import without_widget_state
+
 __all__ = ["CONFIG", "CODE_STUB", "TEXT_STUB", "CourseError", "Score", "assignments",
            "student_version", "write_course", "release",
            "grade", "scores", "main"]
@@ -124,7 +126,7 @@ def student_version(notebook: Any) -> Any:
     for step in (ClearSolutions(code_stub={"python": CODE_STUB}, text_stub=TEXT_STUB),
                  ClearHiddenTests(), ClearOutput()):
         student, resources = step.preprocess(student, resources)
-    student.metadata.pop("widgets", None)
+    without_widget_state(student)
     return student
 
 
@@ -197,8 +199,8 @@ def grade(submissions: Path, course: Path = Path("course"),
           notebooks: Path = Path("notebooks")) -> Path:
     """Autograde submitted notebooks, write their feedback and ``course/grades.csv``.
 
-    The course is written (and its assignments generated) first when it does not exist yet,
-    so that grading needs only the solution notebooks and the submissions.
+    The course is (re)written and its assignments generated first, so that grading needs
+    only the solution notebooks and the submissions.
 
     Returns
     -------

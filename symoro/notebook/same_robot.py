@@ -102,7 +102,7 @@ def same_motion(answer: Any, expected: Robot, *, samples: int = 8, seed: int = 1
         Of the random configurations and parameter values.
     """
     try:
-        if robot_mismatch(answer, expected) is not None or answer is None:
+        if not isinstance(answer, Robot) or robot_mismatch(answer, expected) is not None:
             return False
         return _fits(answer, expected, samples, np.random.default_rng(seed))
     except Exception:   # a table that cannot be evaluated is not the same motion

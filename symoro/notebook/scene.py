@@ -158,14 +158,15 @@ class SceneRecorder:
             self.server.send(data["type"], data.get("path", ""), packed)
 
 
-def _need_meshcat() -> None:
+def require_meshcat() -> None:
+    """Raise :class:`ViewerError` saying what to install when meshcat is missing."""
     if MESHCAT_MISSING is not None:
         raise ViewerError(MESHCAT_MISSING)
 
 
 def scene_html(commands: Iterable[bytes], title: str = "symoro") -> str:
     """A self-contained HTML page: meshcat's three.js viewer and the packed commands."""
-    _need_meshcat()
+    require_meshcat()
     script = Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
     blobs = json.dumps([base64.b64encode(c).decode("ascii") for c in commands])
     return (
@@ -586,7 +587,7 @@ class RobotScene:
     def animate(self, configurations: Sequence[Mapping[str, float]], fps: float = 25.0,
                 repetitions: int = 1) -> None:
         """Store the configurations as a meshcat animation clip (live and static views)."""
-        _need_meshcat()
+        require_meshcat()
         animation = ma.Animation(default_framerate=max(1, int(round(fps))))
         for k, q in enumerate(configurations):
             with animation.at_frame(self.vis, k) as frame:

@@ -64,6 +64,7 @@ from symoro.notebook.scene import (
     ViewerError,
     frame_geometry,
     missing_symbols,
+    require_meshcat,
     scene_html,
     urdf_visuals,
 )
@@ -397,8 +398,7 @@ class RobotViewer:
 
     def start(self) -> "RobotViewer":
         """Start the meshcat server (once) and send it the scene."""
-        if MESHCAT_MISSING is not None:
-            raise ViewerError(MESHCAT_MISSING)
+        require_meshcat()
         if self.server is None or not self.server.running:
             self.server = MeshcatServer()
             self.scene.recorder.server = self.server

@@ -13,8 +13,8 @@ once:
 Examples
 --------
 >>> tabs = tab([widgets.HTML("a"), widgets.HTML("b")], ("A", "B"))
->>> tab_titles(tabs)
-('A', 'B')
+>>> len(tabs.children), tabs.selected_index
+(2, 0)
 >>> uploaded({"robot.par": {"metadata": {"name": "robot.par"}, "content": b"x"}})
 [{'name': 'robot.par', 'content': b'x'}]
 """
@@ -31,7 +31,7 @@ except ImportError:   # ipywidgets 7: one style for every widget with a descript
     from ipywidgets.widgets.widget_description import DescriptionStyle as HTMLStyle
     from ipywidgets.widgets.widget_description import DescriptionStyle as TextStyle
 
-__all__ = ["MAJOR", "HTMLStyle", "TextStyle", "Snapshot", "tab", "tab_titles", "uploaded",
+__all__ = ["MAJOR", "HTMLStyle", "TextStyle", "Snapshot", "tab", "uploaded",
            "forget_upload"]
 
 #: The major version of the installed ipywidgets.
@@ -46,13 +46,6 @@ def tab(children: Sequence[widgets.Widget], titles: Sequence[str]) -> widgets.Ta
     for index, title in enumerate(titles):
         tabs.set_title(index, title)
     return tabs
-
-
-def tab_titles(tabs: widgets.Tab) -> tuple[str, ...]:
-    """The titles of a Tab's pages."""
-    if MAJOR >= 8:
-        return tuple(tabs.titles)
-    return tuple(tabs.get_title(i) for i in range(len(tabs.children)))
 
 
 def uploaded(value: Any) -> list[dict[str, Any]]:
