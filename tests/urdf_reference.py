@@ -28,7 +28,8 @@ from symoro.io.urdf_mdh import UrdfWarning
 
 __all__ = ["random_urdf", "robots_directory", "real_robot", "REAL_ROBOTS", "reference_model",
            "assert_same_robot", "random_configurations", "pin_vectors", "fast_world_dgm",
-           "world_poses", "compare_kinematics", "compare_dynamics"]
+           "world_poses", "compare_kinematics", "compare_dynamics", "compare_floating",
+           "FLOATING_ROBOTS"]
 
 
 def _fmt(values) -> str:
@@ -43,7 +44,8 @@ def _box_inertia(rng: np.random.Generator, mass: float) -> np.ndarray:
 
 def random_urdf(rng: np.random.Generator, n: int, *, tree: bool = True,
                 fixed: float = 0.2, prismatic: float = 0.2, continuous: float = 0.15,
-                special: float = 0.5, name: str = "random") -> str:
+                special: float = 0.5, name: str = "random", base_inertia: bool = False,
+                massless: float = 0.15) -> str:
     """A random URDF of ``n`` joints (some fixed) with valid inertias.
 
     With probability ``special`` a joint's origin angles are multiples of π/2 and its axis a
@@ -51,6 +53,12 @@ def random_urdf(rng: np.random.Generator, n: int, *, tree: bool = True,
     parallel, intersecting or collinear: the special cases of the common normal.
     """
     links = ['<link name="base"/>']
+    if base_inertia:  # a floating base's trunk: its inertial off the link frame
+        J = _box_inertia(rng, 8.0)
+        links = [f'<link name="base"><inertial><origin xyz="{_fmt(rng.uniform(-0.1, 0.1, 3))}" '
+                 f'rpy="{_fmt(rng.uniform(-3, 3, 3))}"/><mass value="8.0"/><inertia '
+                 f'ixx="{float(J[0, 0])!r}" ixy="0" ixz="0" iyy="{float(J[1, 1])!r}" iyz="0" '
+                 f'izz="{float(J[2, 2])!r}"/></inertial></link>']
     joints = []
     for k in range(1, n + 1):
         parent = f"link{int(rng.integers(0, k)) if tree else k - 1}".replace("link0", "base")
@@ -68,7 +76,7 @@ def random_urdf(rng: np.random.Generator, n: int, *, tree: bool = True,
             axis = rng.normal(size=3)
             axis /= np.linalg.norm(axis)
         inertial = ""
-        if rng.uniform() < 0.85:
+        if rng.uniform() >= massless:
             mass = float(rng.uniform(0.2, 5.0))
             J = _box_inertia(rng, mass)
             inertial = (f'<inertial><origin xyz="{_fmt(rng.uniform(-0.2, 0.2, 3))}" '
@@ -170,8 +178,12 @@ def assert_same_robot(a: sm.Robot, b: sm.Robot, rtol: float = 1e-11) -> None:
 # -- the reference ------------------------------------------------------------------------------
 
 def reference_model(mapping: sm.UrdfMapping):
-    """Pinocchio's model of the mapping's URDF text, locked joints reduced away."""
-    model = pin.buildModelFromXML(mapping.document.text)
+    """Pinocchio's model of the mapping's URDF text, locked joints reduced away; a
+    free-flyer root joint for a floating robot."""
+    if mapping.robot.is_floating:
+        model = pin.buildModelFromXML(mapping.document.text, pin.JointModelFreeFlyer())
+    else:
+        model = pin.buildModelFromXML(mapping.document.text)
     if mapping.locked:
         q = pin.neutral(model)
         ids = [model.getJointId(name) for name in mapping.locked]
@@ -270,3 +282,104 @@ def compare_dynamics(mapping: sm.UrdfMapping, rng: np.random.Generator, count: i
             ours = float(np.broadcast_to(torques[f"GAM{j}"], count)[k])
             error = max(error, abs(ours - reference) / max(1.0, abs(reference)))
     return error
+
+
+# -- floating bases: Pinocchio's free flyer ------------------------------------------------------
+
+#: Legged robots and humanoids of example-robot-data on a floating base (file, options).
+FLOATING_ROBOTS: dict[str, tuple[str, dict]] = {
+    "solo12": ("solo_description/robots/solo12.urdf", {}),
+    "bolt": ("bolt_description/robots/bolt.urdf", {}),
+    "go1": ("go1_description/urdf/go1.urdf", {}),
+    "anymal_c": ("anymal_c_simple_description/urdf/anymal.urdf", {}),
+    "hyq": ("hyq_description/robots/hyq_no_sensors.urdf", {}),
+    "icub": ("icub_description/robots/icub_reduced.urdf", {}),
+    "talos": ("talos_data/robots/talos_reduced.urdf", {}),
+}
+
+
+@lru_cache(maxsize=None)
+def floating_robot(name: str) -> sm.UrdfMapping:
+    path, options = FLOATING_ROBOTS[name]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UrdfWarning)
+        return sm.read_urdf(robots_directory() / path, floating=True, **options)
+
+
+def _random_quaternion(rng: np.random.Generator) -> np.ndarray:
+    quaternion = rng.normal(size=4)
+    return quaternion / np.linalg.norm(quaternion)
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.abs(a - b).max() / max(1.0, float(np.abs(b).max())))
+
+
+def compare_floating(mapping: sm.UrdfMapping, rng: np.random.Generator, count: int = 3
+                     ) -> dict[str, float]:
+    """Largest relative differences of the floating IDM, DDM and base wrench with
+    Pinocchio's free-flyer ``rnea`` and ``crba``/``nle`` over ``count`` random states.
+
+    - IDM: from (q, q̇, q̈, base twist) symoro gives the base acceleration and Γ; ``rnea``
+      at that base acceleration gives a zero base wrench and Γ less the friction;
+    - DDM: from Γ symoro's base and joint accelerations ``a`` satisfy
+      ``‖A a + h − τ‖ ≤ ε ‖τ‖`` with Pinocchio's A and h (``crba``, ``nle``);
+    - base wrench: for a given base acceleration, the wrench and Γ equal ``rnea``'s.
+    """
+    from symoro.interop.pinocchio import free_flyer_acceleration, free_flyer_values
+
+    model = reference_model(mapping)
+    data = model.createData()
+    robot = mapping.numeric_robot
+    values = random_configurations(rng, robot, count)
+    idm = sm.idm(robot, world=False).compile()
+    ddm = sm.ddm(robot, world=False).compile()
+    wrench = sm.idm(robot, tree=True).compile()
+    errors = {"idm": 0.0, "ddm": 0.0, "wrench": 0.0}
+    for k in range(count):
+        q, v, a = pin_vectors(model, mapping, values, k)
+        q[3:7] = _random_quaternion(rng)
+        q[:3] = rng.normal(size=3)
+        v[:6] = rng.uniform(-1.5, 1.5, 6)
+        a[:6] = rng.uniform(-2, 2, 6)
+        state = {name: float(column[k]) for name, column in values.items()}
+        state.update(free_flyer_values(robot, q, v, a, model.gravity.linear))
+        friction = model.damping * v + model.friction * np.sign(v)
+        # IDM: the base acceleration it finds makes Pinocchio's base wrench vanish
+        out = idm(**{s: state[s] for s in idm.inputs})
+        base = free_flyer_acceleration(v, [out[f"VPB{i}"] for i in (1, 2, 3)],
+                                       [out[f"WPB{i}"] for i in (1, 2, 3)])
+        tau = pin.rnea(model, data, q, v, np.concatenate([base, a[6:]]))
+        ours = np.zeros(model.nv)
+        for name, j in mapping.joints.items():
+            ours[model.joints[model.getJointId(name)].idx_v] = out[f"GAM{j}"]
+        expected = tau + friction
+        expected[:6] = 0.0
+        errors["idm"] = max(errors["idm"], _relative(ours, expected))
+        # DDM: A a + h = τ with Pinocchio's A and h
+        gam = {f"GAM{j}": float(ours[model.joints[model.getJointId(name)].idx_v])
+               for name, j in mapping.joints.items()}
+        state.update(gam)
+        out = ddm(**{s: state[s] for s in ddm.inputs})
+        acc = np.zeros(model.nv)
+        acc[:6] = free_flyer_acceleration(v, [out[f"VPB{i}"] for i in (1, 2, 3)],
+                                          [out[f"WPB{i}"] for i in (1, 2, 3)])
+        for name, j in mapping.joints.items():
+            acc[model.joints[model.getJointId(name)].idx_v] = out[f"QDP{j}"]
+        A = pin.crba(model, data, q)
+        A = np.triu(A) + np.triu(A, 1).T
+        h = pin.nle(model, data, q, v)
+        torque = ours - friction
+        torque[:6] = 0.0
+        residual = A @ acc + h - torque
+        errors["ddm"] = max(errors["ddm"], float(np.linalg.norm(residual)
+                                                 / max(1.0, float(np.linalg.norm(h)))))
+        # base wrench for the given base acceleration a[:6]
+        out = wrench(**{s: state[s] for s in wrench.inputs})
+        tau = pin.rnea(model, data, q, v, a) + friction
+        ours = np.zeros(model.nv)
+        ours[:6] = [out[name] for name in sm.dynamics.floating.BASE_WRENCH]
+        for name, j in mapping.joints.items():
+            ours[model.joints[model.getJointId(name)].idx_v] = out[f"GAM{j}"]
+        errors["wrench"] = max(errors["wrench"], _relative(ours, tau))
+    return errors

@@ -81,6 +81,7 @@ class EquationSystem:
         self.wide = wide
         self.equations: list[tuple[sympy.Symbol, sympy.Expr]] = []
         self.outputs: list[sympy.Symbol] = []
+        self.constants: list[tuple[str, sympy.Expr]] = []  # outputs that are plain numbers
         self._known: dict[sympy.Expr, sympy.Symbol] = {}
         self._names: set[str] = set(reserved)
         self._asked: dict[sympy.Symbol, str] = {}  # symbol -> the name asked for
@@ -139,9 +140,11 @@ class EquationSystem:
         return symbol
 
     def output(self, name: str, expr: sympy.Expr) -> sympy.Expr:
-        """Declare an output: named by an equation unless it is a plain number."""
+        """Declare an output: named by an equation unless it is a plain number, which is
+        kept by name in :attr:`constants` (the compiled functions return it too)."""
         expr = as_basic(expr)
         if expr.is_Number:
+            self.constants.append((self.fresh(name).name, expr))
             return expr
         symbol = self.define(name, expr)
         self.outputs.append(symbol)
@@ -184,7 +187,7 @@ class EquationSystem:
               title: str = "") -> Model:
         return Model(name=name, title=title or name, robot=robot,
                      equations=tuple(self.equations), outputs=tuple(self.outputs),
-                     result=sympy.ImmutableMatrix(result))
+                     result=sympy.ImmutableMatrix(result), constants=tuple(self.constants))
 
 
 def new_system(robot: "Robot", outputs: Iterable[str] = ()) -> EquationSystem:

@@ -101,6 +101,9 @@ class Model:
     outputs: tuple[sympy.Symbol, ...]
     result: sympy.ImmutableMatrix
     robot: Any = field(default=None, compare=False)
+    #: Outputs that are plain numbers (a massless link's ``GAM3 = 0``), by name: not
+    #: equations, but returned by the compiled functions after the others.
+    constants: tuple[tuple[str, sympy.Expr], ...] = ()
 
     # -- structure ----------------------------------------------------------------------
     @property
@@ -196,7 +199,7 @@ class Model:
         needed |= self.result.free_symbols
         exported = tuple(s for s, _ in constant if s in needed)
         offline = replace(self, name=f"{self.name}_offline", title=f"{self.title}: constants",
-                          equations=tuple(constant), outputs=exported,
+                          equations=tuple(constant), outputs=exported, constants=(),
                           result=sympy.ImmutableMatrix([list(exported)]) if exported
                           else sympy.ImmutableMatrix.zeros(1, 0)).pruned()
         online = replace(self, name=f"{self.name}_online", equations=tuple(varying))

@@ -108,7 +108,7 @@ def _assemble(name: str, title: str, robot: Robot, ckel: Model, es: EquationSyst
             continue
         equations.append((symbol, rhs))
     model = Model(name=name, title=title, robot=robot, equations=tuple(equations),
-                  outputs=tuple(es.outputs),
+                  outputs=tuple(es.outputs), constants=tuple(es.constants),
                   result=sympy.ImmutableMatrix(result.xreplace(mapping)))
     return model.pruned()
 

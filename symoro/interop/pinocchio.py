@@ -27,8 +27,9 @@ Examples
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 import sympy
@@ -41,7 +42,8 @@ from symoro.robot import MOMENT_FIELDS, TRANSFORM_FIELDS, Robot
 if TYPE_CHECKING:
     from symoro.io.urdf_mdh import UrdfMapping
 
-__all__ = ["PinocchioTwin", "to_pinocchio", "UrdfTwin", "urdf_reference", "urdf_twin"]
+__all__ = ["PinocchioTwin", "to_pinocchio", "UrdfTwin", "urdf_reference", "urdf_twin",
+           "free_flyer_values", "free_flyer_acceleration", "quaternion_matrix"]
 
 
 @dataclass(frozen=True)
@@ -239,3 +241,104 @@ def urdf_twin(robot: Robot, values: Mapping[str, float] | None = None) -> UrdfTw
     g = float(np.linalg.norm([_number(v, "G") for v in numeric.G]))
     model.gravity = pin.Motion(np.array([0.0, 0.0, -g]), np.zeros(3))
     return UrdfTwin(model=model, joints={j: f"joint{j}" for j in robot.moving_joints})
+
+
+# -- the floating base: Pinocchio's free-flyer state and SYMORO's base quantities ---------------
+
+def quaternion_matrix(quaternion: Sequence[float] | np.ndarray) -> np.ndarray:
+    """The rotation of a unit quaternion given as Pinocchio stores it, ``(x, y, z, w)``.
+
+    Examples
+    --------
+    >>> quaternion_matrix([0.0, 0.0, np.sin(np.pi / 4), np.cos(np.pi / 4)]).round(12)
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    x, y, z, w = (float(c) for c in quaternion)
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    if not math.isfinite(norm) or norm < 1e-9:
+        raise ValueError(f"quaternion {tuple(quaternion)}: not a rotation (norm {norm:.3g})")
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def free_flyer_values(robot: Robot, q: Sequence[float], v: Sequence[float],
+                      a: Sequence[float] | None = None,
+                      gravity: Sequence[float] = (0.0, 0.0, -9.81)) -> dict[str, float]:
+    """SYMORO's base quantities of a floating robot from a Pinocchio free-flyer state.
+
+    Pinocchio's free flyer (the root joint of ``buildModelFromUrdf(path,
+    JointModelFreeFlyer())``) holds the base position and unit quaternion ``(x, y, z, w)``
+    in the world as the first 7 entries of q, and the base twist in the base frame,
+    linear then angular, as the first 6 of v; its acceleration (the first 6 of a) is the
+    derivative of that twist's components.  SYMORO's floating base (the paper's §IV-D,
+    :func:`symoro.read_urdf` with ``floating=True``) takes, in frame 0: ``V0`` and ``W0``,
+    the same twist; ``VP0`` the acceleration of O0, ``v̇ + ω × v``; ``WP0 = ω̇``; and
+    gravity ``G = 0R_world g``.  The base position does not enter the dynamic models.
+
+    Parameters
+    ----------
+    robot : Robot
+        A floating robot; its ``V0``, ``W0``, ``VP0``, ``WP0`` and ``G`` symbols name the
+        values returned.
+    q, v : array_like
+        Pinocchio's configuration and velocity (their first 7 and 6 entries are read).
+    a : array_like, optional
+        Pinocchio's acceleration; VP0 and WP0 are left out without it (the IDM of a
+        floating robot computes them).
+    gravity : array_like
+        Gravity in the world (Pinocchio's ``model.gravity.linear``).
+
+    Returns
+    -------
+    dict
+        Symbol name -> value, ready for a model's ``numeric`` or ``compile``.
+
+    Examples
+    --------
+    >>> import symoro as sm
+    >>> robot = sm.robots.load("biped")
+    >>> turned = [0.0, 0.0, 0.0, 0.0, 0.0, np.sin(np.pi / 4), np.cos(np.pi / 4)]
+    >>> values = free_flyer_values(robot, turned, [1.0, 0.0, 0.0, 0.0, 0.0, 2.0])
+    >>> [round(values[k], 9) for k in ("VX", "WZ", "G1", "G3")]
+    [1.0, 2.0, 0.0, -9.81]
+    """
+    if not robot.is_floating:
+        raise ValueError(f"{robot.name}: not a floating robot (read_urdf(..., floating=True))")
+    position, velocity = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+    if position.size < 7 or velocity.size < 6:
+        raise ValueError(f"a free-flyer state has at least 7 positions and 6 velocities, got "
+                         f"{position.size} and {velocity.size}")
+    R = quaternion_matrix(position[3:7])
+    linear, angular = velocity[:3], velocity[3:6]
+    named = {"V0": linear, "W0": angular, "G": R.T @ np.asarray(gravity, dtype=float)}
+    if a is not None:
+        acceleration = np.asarray(a, dtype=float)
+        named["VP0"] = acceleration[:3] + np.cross(angular, linear)
+        named["WP0"] = acceleration[3:6]
+    out: dict[str, float] = {}
+    for key, vector in named.items():
+        for symbol, value in zip(getattr(robot, key), vector, strict=True):
+            if isinstance(symbol, sympy.Symbol):
+                out[symbol.name] = float(value)
+    return out
+
+
+def free_flyer_acceleration(v: Sequence[float], vp0: Sequence[float],
+                            wp0: Sequence[float]) -> np.ndarray:
+    """Pinocchio's free-flyer acceleration (6 entries) from SYMORO's base accelerations.
+
+    The inverse of :func:`free_flyer_values` for the outputs of a floating IDM or DDM
+    (``VPB1..3``, ``WPB1..3``): Pinocchio's ``a[:3] = VP0 − ω × v``, ``a[3:] = WP0``.
+
+    Examples
+    --------
+    >>> free_flyer_acceleration([1, 0, 0, 0, 0, 2], [0, 2, 0], [0, 0, 0]).tolist()
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    """
+    twist = np.asarray(v, dtype=float)
+    linear = np.asarray(vp0, dtype=float) - np.cross(twist[3:6], twist[:3])
+    return np.concatenate([linear, np.asarray(wp0, dtype=float)])

@@ -44,6 +44,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import warnings
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -55,15 +56,26 @@ from defusedxml.ElementTree import DefusedXMLParser
 
 from symoro.core.frames import numeric_transform
 
-__all__ = ["UrdfError", "UrdfDocument", "UrdfLink", "UrdfJoint", "UrdfInertial", "UrdfVisual",
-           "UrdfLimit", "parse_urdf", "format_urdf", "origin_matrix", "rpy_angles",
+__all__ = ["UrdfError", "UrdfWarning", "UrdfDocument", "UrdfLink", "UrdfJoint", "UrdfInertial",
+           "UrdfVisual", "UrdfLimit", "parse_urdf", "format_urdf", "origin_matrix", "rpy_angles",
            "resolve_mesh", "MAX_URDF_BYTES", "MAX_URDF_ELEMENTS", "MAX_MESH_BYTES",
-           "MESH_TYPES", "JOINT_TYPES", "SYMORO_NAMESPACE"]
+           "MESH_TYPES", "JOINT_TYPES", "SYMORO_NAMESPACE", "MAX_LENGTH", "MAX_MASS",
+           "MAX_INERTIA", "MAX_ANGLE", "SHAPES"]
 
 #: Largest URDF file read, in bytes (real robots take well under 1 MB).
 MAX_URDF_BYTES = 20_000_000
 #: Most XML elements a URDF may hold (a 100-joint humanoid has about 2,000).
 MAX_URDF_ELEMENTS = 200_000
+#: Largest length (m) a URDF may give: no robot is a thousand kilometres long, and beyond
+#: this the products of the conversion lose the robot's scale (or overflow).
+MAX_LENGTH = 1e6
+#: Largest mass (kg) and moment of inertia (kg m²) a URDF may give.
+MAX_MASS = 1e9
+MAX_INERTIA = 1e15
+#: Largest angle (rad) of an ``rpy``: angles are taken modulo 2π, with every digit lost.
+MAX_ANGLE = 1e6
+#: The shapes of a ``<geometry>``; anything else inside one is ignored with a warning.
+SHAPES = ("box", "cylinder", "sphere", "mesh", "capsule")
 #: Largest mesh file read for the 3-D scene, in bytes.
 MAX_MESH_BYTES = 50_000_000
 #: Mesh files the scene draws (meshcat's STL, COLLADA and Wavefront geometries).
@@ -77,6 +89,11 @@ _UNSUPPORTED_TYPES = {"floating": "a free 6-DOF joint", "planar": "a 3-DOF plana
 SYMORO_NAMESPACE = "urn:symoro:urdf"
 
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+
+
+class UrdfWarning(UserWarning):
+    """A URDF that converts, with something the user may want to change (e.g. ``tol``), or
+    a defect of its visual description that is ignored (file, line and element named)."""
 
 
 class UrdfError(ValueError):
@@ -272,10 +289,15 @@ def rpy_angles(R: np.ndarray) -> tuple[float, float, float]:
     >>> np.allclose(rpy_angles(R), (0.1, -0.2, 0.3))
     True
     """
-    pitch = math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0]))
-    if math.hypot(R[0, 0], R[1, 0]) < 1e-12:  # gimbal lock: put the whole turn in yaw
-        return 0.0, pitch, math.atan2(-R[0, 1], R[1, 1])
-    return math.atan2(R[2, 1], R[2, 2]), pitch, math.atan2(R[1, 0], R[0, 0])
+    # yaw first, then pitch and roll from Rz(-yaw) R = Ry(pitch) Rx(roll), whose entries
+    # stay well-conditioned near the gimbal lock (pitch = ±π/2): the three angles give R
+    # back to round-off whatever the pitch (the textbook atan2 of the third row loses
+    # digits as 1/cos(pitch))
+    yaw = math.atan2(R[1, 0], R[0, 0]) if math.hypot(R[0, 0], R[1, 0]) > 1e-300 else 0.0
+    c, s = math.cos(yaw), math.sin(yaw)
+    pitch = math.atan2(-R[2, 0], c * R[0, 0] + s * R[1, 0])
+    roll = math.atan2(s * R[0, 2] - c * R[1, 2], c * R[1, 1] - s * R[0, 1])
+    return roll, pitch, yaw
 
 
 # -- reading ----------------------------------------------------------------------------------
@@ -303,8 +325,9 @@ def _source(source: str | os.PathLike[str] | bytes) -> tuple[bytes, str, str | N
     """The bytes of a URDF given as text or as a path, its display name and directory."""
     if isinstance(source, bytes):
         return source, "<string>", None
-    if isinstance(source, str) and source.lstrip().startswith("<"):
-        return source.encode("utf-8"), "<string>", None
+    if isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<"):
+        # a text read elsewhere may keep its byte-order mark: a text, not a path
+        return source.lstrip("\ufeff").encode("utf-8"), "<string>", None
     path = Path(source)
     try:
         size = path.stat().st_size
@@ -318,10 +341,44 @@ def _source(source: str | os.PathLike[str] | bytes) -> tuple[bytes, str, str | N
     return data, str(source), str(path.resolve().parent)
 
 
+_DECLARATION = re.compile(rb"(\xef\xbb\xbf)?([ \t\r\n]+)(<\?xml[^>]*\?>)")
+_UTF8 = re.compile(rb"""encoding\s*=\s*["'](utf-?8|us-ascii|ascii)["']""", re.IGNORECASE)
+
+
+def _declaration_first(data: bytes, file: str) -> bytes:
+    """The text with blank lines before its ``<?xml …?>`` declaration made harmless.
+
+    Expat refuses a declaration that does not open the text; urdfdom reads such files.
+    The declaration is blanked out (its line kept, so the lines of errors stay right)
+    when it declares UTF-8 or nothing, which the text then is read as; another encoding
+    is refused, as it could not be honoured.
+    """
+    match = _DECLARATION.match(data)
+    if match is None:
+        return data
+    declaration = match.group(3)
+    if b"encoding" in declaration and not _UTF8.search(declaration):
+        raise UrdfError("the XML declaration does not open the text and names an encoding "
+                        "other than UTF-8: remove what comes before it", file=file, line=1)
+    line = data[:match.start(3)].count(b"\n") + 1
+    warnings.warn(f"{file}, line {line}: blank text before the XML declaration, ignored",
+                  UrdfWarning, stacklevel=5)
+    start = match.start(2)
+    return data[:start] + match.group(2) + b" " * len(declaration) + data[match.end(3):]
+
+
+def _same_element(a: ET.Element, b: ET.Element) -> bool:
+    """The same tag, attributes, text and children, recursively (a duplicated element)."""
+    return (a.tag == b.tag and a.attrib == b.attrib and (a.text or "").strip()
+            == (b.text or "").strip() and len(a) == len(b)
+            and all(_same_element(x, y) for x, y in zip(a, b, strict=True)))
+
+
 def _parse_xml(data: bytes, file: str) -> tuple[ET.Element, dict[ET.Element, int]]:
     if len(data) > MAX_URDF_BYTES:
         raise UrdfError(f"the text has {len(data)} bytes, more than the {MAX_URDF_BYTES} read",
                         file=file)
+    data = _declaration_first(data, file)
     builder = _LineBuilder()
     parser = DefusedXMLParser(target=builder, forbid_dtd=True, forbid_entities=True,
                               forbid_external=True)
@@ -337,6 +394,9 @@ def _parse_xml(data: bytes, file: str) -> tuple[ET.Element, dict[ET.Element, int
     except ET.ParseError as error:
         raise UrdfError(f"not well-formed XML: {error}", file=file,
                         line=error.position[0]) from None
+    except (LookupError, ValueError) as error:  # an unknown encoding= in the declaration
+        raise UrdfError(f"cannot decode the text: {error}", file=file,
+                        line=parser.parser.CurrentLineNumber) from None
     except UrdfError as error:
         raise UrdfError(error.reason, file=file,
                         line=parser.parser.CurrentLineNumber) from None
@@ -359,8 +419,14 @@ class _Reader:
             label += f" <{element.tag}>"
         return UrdfError(reason, file=self.file, line=self.lines.get(element), element=label)
 
+    def warn(self, reason: str, element: ET.Element, owner: ET.Element | None = None) -> None:
+        """A :class:`UrdfWarning` for a defect that touches neither kinematics nor inertia
+        (what urdfdom reads without a word), located like an error."""
+        warnings.warn(str(self.error(reason, element, owner)), UrdfWarning, stacklevel=6)
+
     def numbers(self, element: ET.Element, key: str, count: int, owner: ET.Element,
-                default: Sequence[float] | None = None) -> tuple[float, ...]:
+                default: Sequence[float] | None = None,
+                bound: tuple[float, str] | None = None) -> tuple[float, ...]:
         text = element.get(key)
         if text is None:
             if default is None:
@@ -379,18 +445,27 @@ class _Reader:
             if not math.isfinite(value):
                 raise self.error(f"attribute {key}=\"{text[:60]}\": {item[:30]} is out of "
                                  "range", element, owner)
+            if bound is not None and abs(value) > bound[0]:
+                raise self.error(f"attribute {key}=\"{text[:60]}\": {item[:30]} is more "
+                                 f"than the {bound[0]:g} {bound[1]} any robot has", element,
+                                 owner)
             values.append(value)
         return tuple(values)
 
     def number(self, element: ET.Element, key: str, owner: ET.Element,
-               default: float | None = None) -> float:
+               default: float | None = None, bound: tuple[float, str] | None = None
+               ) -> float:
         return self.numbers(element, key, 1, owner,
-                            None if default is None else (default,))[0]
+                            None if default is None else (default,), bound)[0]
 
     def child(self, element: ET.Element, tag: str, required: bool = False
               ) -> ET.Element | None:
         found = element.findall(tag)
         if len(found) > 1:
+            if all(_same_element(found[0], other) for other in found[1:]):
+                self.warn(f"<{tag}> appears {len(found)} times, identically: one is read",
+                          found[1], element)
+                return found[0]
             raise self.error(f"more than one <{tag}>", found[1], element)
         if not found and required:
             raise self.error(f"<{tag}> is missing", element)
@@ -400,8 +475,8 @@ class _Reader:
         origin = self.child(element, "origin")
         if origin is None:
             return np.eye(4)
-        xyz = self.numbers(origin, "xyz", 3, owner, (0.0, 0.0, 0.0))
-        rpy = self.numbers(origin, "rpy", 3, owner, (0.0, 0.0, 0.0))
+        xyz = self.numbers(origin, "xyz", 3, owner, (0.0, 0.0, 0.0), (MAX_LENGTH, "m"))
+        rpy = self.numbers(origin, "rpy", 3, owner, (0.0, 0.0, 0.0), (MAX_ANGLE, "rad"))
         return origin_matrix(xyz, rpy)
 
     def name(self, element: ET.Element) -> str:
@@ -424,11 +499,11 @@ class _Reader:
             missing = "<mass>" if mass_element is None else "<inertia>"
             raise self.error(f"<inertial> without {missing}: give both, or leave out "
                              "<inertial> for a massless link", element, link)
-        mass = self.number(mass_element, "value", link)
+        mass = self.number(mass_element, "value", link, bound=(MAX_MASS, "kg"))
         if mass < 0:
             raise self.error(f"negative mass {mass}", mass_element, link)
-        xx, xy, xz, yy, yz, zz = (self.number(inertia, key, link) for key in
-                                  ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
+        xx, xy, xz, yy, yz, zz = (self.number(inertia, key, link, bound=(MAX_INERTIA, "kg m²"))
+                                  for key in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
         tensor = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
         if min(xx, yy, zz) < -max(1e-15, 1e-9 * max(xx, yy, zz)):  # not round-off
             raise self.error(f"negative moment of inertia ({xx}, {yy}, {zz})", inertia, link)
@@ -441,6 +516,9 @@ class _Reader:
             return None
         color = material.find("color")
         if color is not None:
+            if len((color.get("rgba") or "").split()) != 4:
+                self.warn("<color> without 4 numbers in rgba: no colour", color, link)
+                return None
             rgba = self.numbers(color, "rgba", 4, link)
             if material.get("name"):
                 self.materials.setdefault(material.get("name", ""), rgba)  # type: ignore
@@ -448,12 +526,19 @@ class _Reader:
         return self.materials.get(material.get("name", ""))
 
     def visual(self, element: ET.Element, link: ET.Element) -> UrdfVisual | None:
-        geometry = self.child(element, "geometry", required=True)
-        assert geometry is not None
-        shapes = list(geometry)
-        if len(shapes) != 1:
-            raise self.error(f"<geometry> holds {len(shapes)} shapes, expected one", geometry,
-                             link)
+        geometry = self.child(element, "geometry")
+        if geometry is None:
+            self.warn(f"<{element.tag}> without <geometry>: not drawn", element, link)
+            return None
+        shapes = [child for child in geometry if child.tag in SHAPES]
+        for other in (child for child in geometry if child.tag not in SHAPES):
+            self.warn(f"<{other.tag}> inside <geometry> is not a shape: ignored", other, link)
+        if not shapes:
+            self.warn("<geometry> holds no shape: not drawn", geometry, link)
+            return None
+        if len(shapes) > 1:  # urdfdom reads the first
+            self.warn(f"<geometry> holds {len(shapes)} shapes: the first is drawn",
+                      shapes[1], link)
         shape = shapes[0]
         origin, line = self.origin(element, link), self.lines.get(element)
         rgba = self.color(self.child(element, "material"), link)
@@ -461,7 +546,7 @@ class _Reader:
             filename = shape.get("filename")
             if not filename:
                 raise self.error("<mesh> without filename", shape, link)
-            scale = self.numbers(shape, "scale", 3, link, (1.0, 1.0, 1.0))
+            scale = self.mesh_scale(shape, link)
             return UrdfVisual("mesh", origin, filename=filename, scale=scale,  # type: ignore
                               rgba=rgba, line=line)
         sizes = {"box": ("size", 3), "cylinder": ("radius", 1), "sphere": ("radius", 1)}
@@ -472,6 +557,21 @@ class _Reader:
         if shape.tag == "cylinder":
             size += (self.number(shape, "length", link),)
         return UrdfVisual(shape.tag, origin, size=size, rgba=rgba, line=line)
+
+    def mesh_scale(self, shape: ET.Element, link: ET.Element) -> tuple[float, ...]:
+        """A mesh's ``scale``: three numbers; one is taken for all three axes, and any
+        other count (``1 1 1 1``) for no scaling, with a warning (only the drawing uses it)."""
+        if shape.get("scale") is None:
+            return (1.0, 1.0, 1.0)
+        items = shape.get("scale", "").split()
+        if len(items) == 3:
+            return self.numbers(shape, "scale", 3, link, bound=(MAX_LENGTH, "(scale)"))
+        if len(items) == 1:
+            value = self.number(shape, "scale", link, bound=(MAX_LENGTH, "(scale)"))
+            return (value, value, value)
+        self.warn(f"mesh scale=\"{' '.join(items)[:60]}\" has {len(items)} numbers, not 3: "
+                  "drawn unscaled", shape, link)
+        return (1.0, 1.0, 1.0)
 
     def link(self, element: ET.Element) -> UrdfLink:
         visuals, collisions = (
@@ -500,7 +600,7 @@ class _Reader:
         damping, friction, armature = self.joint_dynamics(element)
         return UrdfJoint(name=name, type=kind, parent=links[0], child=links[1],
                          origin=self.origin(element, element),
-                         axis=axis / norm if norm else axis, limit=limit,
+                         axis=axis, limit=limit,
                          mimic=mimic.get("joint") if mimic is not None else None,
                          damping=damping, friction=friction, armature=armature,
                          line=self.lines.get(element))
@@ -518,11 +618,16 @@ class _Reader:
         return links
 
     def joint_axis(self, element: ET.Element, kind: str) -> tuple[np.ndarray, float]:
-        """The ``<axis>`` of a joint (x by default) and its length, not zero if it moves."""
+        """The ``<axis>`` of a joint (x by default) as a unit vector, and the length it was
+        given, not zero if the joint moves."""
         axis_element = self.child(element, "axis")
         axis = np.array(self.numbers(axis_element, "xyz", 3, element, (1.0, 0.0, 0.0))
                         if axis_element is not None else (1.0, 0.0, 0.0))
-        norm = float(np.linalg.norm(axis))
+        largest = float(np.abs(axis).max())  # scaled first: 1e308 components do not overflow
+        scaled = axis / largest if largest > 0 else axis
+        norm = float(np.linalg.norm(scaled)) * largest
+        if norm > 0:
+            axis = scaled / float(np.linalg.norm(scaled))
         if kind != "fixed" and norm < 1e-9:
             raise self.error(f"the axis {tuple(float(a) for a in axis)} has zero length",
                              axis_element if axis_element is not None else element, element)

@@ -36,6 +36,7 @@ from symoro.io.urdf_numbers import (
     _snap_angle,
     _snap_length,
     _unit,
+    place,
 )
 from symoro.io.urdf_tree import _Tree
 from symoro.robot import TRANSFORM_FIELDS, indexed_name
@@ -92,8 +93,8 @@ def _normal_parameters(p: np.ndarray, w: np.ndarray, tol: float
     u, b, d, _ = _common_normal(p, w, tol)
     gamma = math.atan2(u[1], u[0])
     alpha = math.atan2(w @ np.cross(u, _E3), w[2])
-    return (_snap_angle(gamma, tol), _snap_length(b, tol), _snap_angle(alpha, tol),
-            _snap_length(d, tol))
+    return (_snap_angle(gamma, tol, "gamma"), _snap_length(b, tol, "b"),
+            _snap_angle(alpha, tol, "alpha"), _snap_length(d, tol, "d"))
 
 
 def _own_parameters(successor: tuple[np.ndarray, np.ndarray] | None, tol: float
@@ -106,7 +107,7 @@ def _own_parameters(successor: tuple[np.ndarray, np.ndarray] | None, tol: float
     u, r, _, _ = _common_normal(q, w, tol)
     if math.hypot(w[0], w[1]) <= tol:
         r = 0.0  # parallel axes: Oj stays at the foot of uj (rj = 0)
-    return _snap_angle(math.atan2(u[1], u[0]), tol), _snap_length(r, tol)
+    return _snap_angle(math.atan2(u[1], u[0]), tol, "theta"), _snap_length(r, tol, "r")
 
 
 def _in_frame(T: np.ndarray, line: tuple[np.ndarray, np.ndarray]
@@ -125,8 +126,8 @@ def _decompose(T: np.ndarray, tol: float) -> tuple[float, ...]:
     angle_tol = max(tol, FIXED_FRAME_TOL)
     gamma, b, alpha, d = _normal_parameters(T[:3, 3], T[:3, 2], angle_tol)
     N = _inverse(mdh_matrix(gamma, b, alpha, d, 0.0, 0.0)) @ T
-    theta = _snap_angle(math.atan2(N[1, 0], N[0, 0]), angle_tol)
-    return gamma, b, alpha, d, theta, _snap_length(N[2, 3], tol)
+    theta = _snap_angle(math.atan2(N[1, 0], N[0, 0]), angle_tol, "theta")
+    return gamma, b, alpha, d, theta, _snap_length(N[2, 3], tol, "r")
 
 
 def _axis_lines(tree: _Tree) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -153,7 +154,7 @@ def _check_reach(tree: _Tree, j: int, k: int, offset: float, near: np.ndarray,
     """Warn when the common normal of two almost parallel axes lies far from them."""
     reach = 100.0 * (float(np.linalg.norm(near)) + 1e-3)
     if abs(offset) > reach:
-        names = [tree.moving[i - 1].name for i in (j, k)]
+        names = [tree.moving[i - 1].name if i else f"the base {tree.root}" for i in (j, k)]
         warnings.warn(
             f"{tree.document.file}: the axes of joints '{names[0]}' and '{names[1]}' are "
             f"almost parallel: their common normal lies {abs(offset):.3g} m away (exact, but "
@@ -161,10 +162,15 @@ def _check_reach(tree: _Tree, j: int, k: int, offset: float, near: np.ndarray,
             UrdfWarning, stacklevel=4)
 
 
-def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: float
+def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: float,
+                  floating: bool = False
                   ) -> tuple[list[np.ndarray], list[tuple[float, ...]]]:
     """World placements W[0..n] at q = 0 and the constants (γ, b, α, d, θ, r) of frames
-    1..n, frame by frame from the base (guide §1.4)."""
+    1..n, frame by frame from the base (guide §1.4).
+
+    A fixed base puts frame 0 at frame 1 for q1 = 0 (frame 1's constants vanish); a
+    floating base keeps frame 0 at the root link's frame, where the base twist is given,
+    and places frame 1 in it like any other frame."""
     n = len(tree.moving)
     first_child: dict[int, int] = {}
     for j in range(n, 0, -1):
@@ -181,20 +187,24 @@ def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: 
         _check_reach(tree, j, k, r, successor[0], tol)
         return theta, r
 
-    # frame 1: on its axis through the URDF joint origin, x from the world's x
-    N = np.eye(4)
-    N[:3, :3] = _frame_with_z(lines[0][1], _E1)
-    N[:3, 3] = lines[0][0]
-    W[0] = W[1] = N @ mdh_matrix(0, 0, 0, 0, *own(1, N))
-    params.append((0.0,) * 6)
-    for j in range(2, n + 1):
+    start = 1
+    if not floating:  # frame 1: on its axis through the URDF joint origin, x from world x
+        N = np.eye(4)
+        N[:3, :3] = _frame_with_z(lines[0][1], _E1)
+        N[:3, 3] = lines[0][0]
+        with place("frame 1"):
+            W[0] = W[1] = N @ mdh_matrix(0, 0, 0, 0, *own(1, N))
+        params.append((0.0,) * 6)
+        start = 2
+    for j in range(start, n + 1):
         h = tree.ant[j - 1]
         P = W[h]
         p, w = _in_frame(P, lines[j - 1])
-        gamma, b, alpha, d = _normal_parameters(p, w, tol)
-        _check_reach(tree, h or 1, j, b, p, tol)
-        N = P @ mdh_matrix(gamma, b, alpha, d, 0, 0)
-        theta, r = own(j, N)
+        with place(f"frame {j}"):
+            gamma, b, alpha, d = _normal_parameters(p, w, tol)
+            _check_reach(tree, h if floating else h or 1, j, b, p, tol)
+            N = P @ mdh_matrix(gamma, b, alpha, d, 0, 0)
+            theta, r = own(j, N)
         W[j] = N @ mdh_matrix(0, 0, 0, 0, theta, r)
         params.append((gamma, b, alpha, d, theta, r))
     return W, params
@@ -221,7 +231,8 @@ def _link_placements(tree: _Tree, W: list[np.ndarray],
         if merge_fixed:
             placements[name] = LinkPlacement(body, offset)
             continue
-        constants = _decompose(offset, tol)
+        with place(f"frame {len(frames) + 1} (link {name})"):
+            constants = _decompose(offset, tol)
         W.append(W[body] @ mdh_matrix(*constants))
         frames.append((body, 2, constants))
         placements[name] = LinkPlacement(len(frames), _inverse(W[-1]) @ tree.pose[name])

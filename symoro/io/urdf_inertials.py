@@ -25,7 +25,7 @@ import sympy
 from symoro.core.parallel_axis import inertia_about_origin
 from symoro.io.urdf import UrdfInertial
 from symoro.io.urdf_mapping import LinkPlacement
-from symoro.io.urdf_numbers import _clean, _Numbers, _on_grid, _snap_length
+from symoro.io.urdf_numbers import _Numbers, _snap_length, _zero, place
 from symoro.io.urdf_tree import _Tree
 from symoro.robot import DRIVE_FIELDS, DYNAMIC_FIELDS, INERTIA_FIELDS, MOMENT_FIELDS, WRENCH_FIELDS
 
@@ -46,16 +46,17 @@ def _about_origin(inertial: UrdfInertial, offset: np.ndarray
     return m, m * c, inertia_about_origin(m, c, inertial.inertia, R)
 
 
-def _frame_inertials(tree: _Tree, nf: int, placements: dict[str, LinkPlacement]
-                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Mass, first moment and inertia about Oj of frames 0..nf, summed over their links."""
+def _frame_inertials(tree: _Tree, nf: int, placements: dict[str, LinkPlacement],
+                     floating: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mass, first moment and inertia about Oj of frames 0..nf, summed over their links
+    (frame 0's only for a floating base: a fixed base needs none)."""
     mass = np.zeros(nf + 1)
     moment = np.zeros((nf + 1, 3))
     inertia = np.zeros((nf + 1, 3, 3))
     for name, link in tree.document.links.items():
         placement = placements[name]
-        if link.inertial is None or placement.frame == 0:
-            continue  # the base: a fixed base needs no inertia
+        if link.inertial is None or (placement.frame == 0 and not floating):
+            continue
         m, ms, J = _about_origin(link.inertial, placement.offset)
         mass[placement.frame] += m
         moment[placement.frame] += ms
@@ -68,39 +69,37 @@ def _inertia_values(J: np.ndarray, m: float, tol: float) -> list[float]:
     the frame's placement), products zero below ``tol`` times the moments."""
     scale = max(abs(J[0, 0]), abs(J[1, 1]), abs(J[2, 2]))
     scale = 0.0 if scale <= m * tol * tol else scale
-    values = []
-    for _, row, col in _INERTIA_KEYS:
-        value = J[row, col]
-        small = scale == 0 or (row != col and abs(value) <= tol * scale)
-        values.append(0.0 if small else _on_grid(value, scale))
-    return values
+    return [_zero(J[row, col], scale == 0 or (row != col and abs(J[row, col]) <= tol * scale),
+                  key) for key, row, col in _INERTIA_KEYS]
 
 
 def _moment_values(ms: np.ndarray, m: float, tol: float) -> list[float]:
     """MX, MY, MZ of a frame: zero below ``tol`` times the mass."""
-    first = float(np.abs(ms).max())
-    return [0.0 if m == 0 or abs(value) <= tol * m else _on_grid(value, first)
-            for value in ms]
+    return [_zero(value, m == 0 or abs(value) <= tol * m, key)
+            for key, value in zip(MOMENT_FIELDS, ms, strict=True)]
 
 
 def _dynamics(tree: _Tree, nf: int, placements: dict[str, LinkPlacement], tol: float,
-              numbers: _Numbers) -> dict[str, list[sympy.Expr]]:
-    """The dynamic columns XX … CZ of frames 1..nf (the inertials summed in each frame)."""
-    mass, moment, inertia = _frame_inertials(tree, nf, placements)
+              numbers: _Numbers, floating: bool = False) -> dict[str, list[sympy.Expr]]:
+    """The dynamic columns XX … CZ of frames 1..nf, and of the base (link 0) when it floats
+    (the inertials summed in each frame)."""
+    mass, moment, inertia = _frame_inertials(tree, nf, placements, floating)
     columns: dict[str, list[sympy.Expr]] = {key: [] for key in DYNAMIC_FIELDS}
     joints = {j: joint for j, joint in enumerate(tree.moving, start=1)}
-    for j in range(1, nf + 1):
+    for j in range(0 if floating else 1, nf + 1):
         m = mass[j]
-        for (key, _, _), value in zip(_INERTIA_KEYS, _inertia_values(inertia[j], m, tol),
-                                      strict=True):
+        with place(f"link {j}"):
+            inertias = _inertia_values(inertia[j], m, tol)
+            moments = _moment_values(moment[j], m, tol)
+        for (key, _, _), value in zip(_INERTIA_KEYS, inertias, strict=True):
             columns[key].append(numbers.named(key, j, value))
-        for key, value in zip(MOMENT_FIELDS, _moment_values(moment[j], m, tol), strict=True):
+        for key, value in zip(MOMENT_FIELDS, moments, strict=True):
             columns[key].append(numbers.named(key, j, value))
-        columns["M"].append(numbers.named("M", j, _clean(m)))
+        columns["M"].append(numbers.named("M", j, float(m)))
         joint = joints.get(j)
         drive = (joint.armature, joint.friction, joint.damping) if joint else (0.0,) * 3
         for key, value in zip(DRIVE_FIELDS, drive, strict=True):  # IA, FS, FV
-            columns[key].append(numbers.named(key, j, _clean(value)))
+            columns[key].append(numbers.named(key, j, float(value)))
         for key in WRENCH_FIELDS:
             columns[key].append(sympy.Integer(0))
     return columns
@@ -108,5 +107,5 @@ def _dynamics(tree: _Tree, nf: int, placements: dict[str, LinkPlacement], tol: f
 
 def _gravity(W0: np.ndarray, g: float, tol: float, numbers: _Numbers) -> list[sympy.Expr]:
     G = W0[:3, :3].T @ np.array([0.0, 0.0, -g])
-    return [numbers.named("G", k, _snap_length(v, tol * max(g, 1.0)))
+    return [numbers.named("G", k, _snap_length(v, tol * max(g, 1.0), f"G{k}"))
             for k, v in enumerate(G, start=1)]

@@ -20,10 +20,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from symoro.io.urdf import UrdfDocument
+from symoro.io.urdf import UrdfDocument, UrdfWarning
 from symoro.robot import Robot
 
-__all__ = ["UrdfMapping", "UrdfWarning", "LinkPlacement", "JointLimit", "STANDARD_GRAVITY",
+__all__ = ["UrdfMapping", "UrdfWarning", "LinkPlacement", "JointLimit", "Snap", "STANDARD_GRAVITY",
            "FIXED_FRAME_TOL", "MAX_URDF_FRAMES"]
 
 #: Gravity's magnitude, along −z of the URDF's world (the value of Pinocchio and ROS).
@@ -32,10 +32,6 @@ STANDARD_GRAVITY = 9.81
 MAX_URDF_FRAMES = 1000
 #: Angles of a fixed frame this close to a multiple of π/2 are made exact (rad).
 FIXED_FRAME_TOL = 1e-6
-
-
-class UrdfWarning(UserWarning):
-    """A URDF that converts, with something the user may want to change (e.g. ``tol``)."""
 
 
 @dataclass(frozen=True)
@@ -48,6 +44,27 @@ class JointLimit:
     upper: float | None = None
     effort: float | None = None
     velocity: float | None = None
+
+
+@dataclass(frozen=True)
+class Snap:
+    """A value of the conversion made exact within ``tol``: where, what the file's numbers
+    gave, and the exact value (0, a multiple of π/2, ±1 in a rotation) that replaced it.
+
+    Examples
+    --------
+    >>> f'{Snap("alpha of frame 2", 1.5707963, 1.5707963267948966).residual:.6g}'
+    '2.67949e-08'
+    """
+
+    where: str
+    value: float
+    exact: float
+
+    @property
+    def residual(self) -> float:
+        """``exact − value``: the change the snapping made."""
+        return self.exact - self.value
 
 
 @dataclass(frozen=True, eq=False)  # holds arrays: compared by identity
@@ -79,6 +96,10 @@ class UrdfMapping:
         The joints held fixed (``lock=``) and their positions.
     document : UrdfDocument
         The URDF read (visual geometry, file, text).
+    snapped : tuple of Snap
+        Each value made exact within ``tol`` (angles to multiples of π/2, lengths,
+        first moments and products of inertia to zero) and what it was; every other
+        number is the float64 the file's numbers give.
 
     Examples
     --------
@@ -98,6 +119,7 @@ class UrdfMapping:
     limits: dict[int, JointLimit]
     locked: dict[str, float] = field(default_factory=dict)
     document: UrdfDocument | None = field(default=None, repr=False)
+    snapped: tuple[Snap, ...] = field(default=(), repr=False)
 
     @property
     def numeric_robot(self) -> Robot:

@@ -35,7 +35,8 @@ so a URDF link's pose is ``Z · 0Tk · offset``.  Angles within ``tol`` of a mul
 become exact (``pi/2``) and lengths within ``tol`` of zero exact zeros, so that the
 customised models lose the terms they should (a :class:`UrdfWarning` tells of angles near a
 right angle beyond ``tol``, and of almost parallel axes whose common normal lies far away);
-lengths and angles keep 12 decimals, dynamic parameters 12 digits of their link's largest.
+every other number is the float64 the file's numbers give, and
+:attr:`UrdfMapping.snapped` lists each value made exact with what it was.
 Products of inertia below ``tol`` times the moments, first moments below ``tol`` times the
 mass and inertias below ``M tol²`` are zero.  The inertial parameters of each URDF link
 are moved from its ``<inertial>`` frame to its MDH frame: with R and c the orientation and
@@ -79,7 +80,9 @@ Examples
 from __future__ import annotations
 
 import os
-from typing import Mapping
+from typing import Any, Mapping, Sequence
+
+import sympy
 
 from symoro.io.urdf import parse_urdf
 from symoro.io.urdf_frames import (
@@ -99,20 +102,32 @@ from symoro.io.urdf_mapping import (
     UrdfMapping,
     UrdfWarning,
 )
-from symoro.io.urdf_numbers import _base_placement, _Numbers, _snap_rotation
+from symoro.io.urdf_numbers import _base_placement, _Numbers, _snap_rotation, place, recording
 from symoro.io.urdf_tree import _build_tree, _limits
 from symoro.io.urdf_write import save_urdf, urdf_document
 from symoro.robot import Robot, RobotError
 
-__all__ = ["UrdfMapping", "UrdfWarning", "LinkPlacement", "JointLimit", "read_urdf",
-           "load_urdf", "save_urdf", "urdf_document", "STANDARD_GRAVITY", "FIXED_FRAME_TOL",
-           "MAX_URDF_FRAMES"]
+
+def _symbols(names: str) -> tuple[sympy.Symbol, ...]:
+    return tuple(sympy.Symbol(name, real=True) for name in names.split())
+
+
+#: The base quantities of a floating robot read from a URDF, in frame 0 (the root link):
+#: its twist, the derivative of the twist as SYMORO takes it (VP0: the acceleration of O0)
+#: and gravity (guide §3.2 and the floating base of the paper, §IV-D).
+FLOATING_BASE: dict[str, Sequence[sympy.Expr]] = {
+    "V0": _symbols("VX VY VZ"), "W0": _symbols("WX WY WZ"),
+    "VP0": _symbols("VPX VPY VPZ"), "WP0": _symbols("WPX WPY WPZ"), "G": _symbols("G1 G2 G3")}
+
+__all__ = ["FLOATING_BASE", "UrdfMapping", "UrdfWarning", "LinkPlacement", "JointLimit",
+           "read_urdf", "load_urdf", "save_urdf", "urdf_document", "STANDARD_GRAVITY",
+           "FIXED_FRAME_TOL", "MAX_URDF_FRAMES"]
 
 
 def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
               tol: float = 1e-9, lock: Mapping[str, float] | None = None,
               merge_fixed: bool = False, mimic: str = "refuse",
-              gravity: float = STANDARD_GRAVITY) -> UrdfMapping:
+              gravity: float = STANDARD_GRAVITY, floating: bool = False) -> UrdfMapping:
     """Read a URDF as an MDH robot, with the map between the URDF and the frames.
 
     Parameters
@@ -134,7 +149,14 @@ def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
         A mimic joint (bound to another) is refused, or, with ``"independent"``, taken as
         a joint of its own (as Pinocchio's URDF loader does by default).
     gravity : float
-        Magnitude of gravity, along −z of the URDF's world.
+        Magnitude of gravity, along −z of the URDF's world (a fixed base only).
+    floating : bool
+        A floating base (a legged robot, a humanoid, a satellite): link 0 is the root link
+        with every link welded to it, its inertia summed there; frame 0 is the root link's
+        frame, and the base twist ``V0 = (VX, VY, VZ)``, ``W0 = (WX, WY, WZ)``, its
+        acceleration ``VP0``, ``WP0`` and gravity ``G = (G1, G2, G3)``, all in frame 0,
+        are inputs of the models (:func:`symoro.interop.pinocchio.free_flyer_values`
+        gives them from a Pinocchio free-flyer state).
 
     Returns
     -------
@@ -166,36 +188,41 @@ def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
     if count > MAX_URDF_FRAMES:
         raise document.error(f"the robot would have {count} MDH frames, more than "
                              f"{MAX_URDF_FRAMES} (symoro.io.urdf_mdh.MAX_URDF_FRAMES)")
-    lines = _axis_lines(tree)
-    W, params = _place_frames(tree, lines, tol)
-    n = len(tree.moving)
-    frames = [(tree.ant[j - 1], 1 if tree.moving[j - 1].type == "prismatic" else 0,
-               params[j - 1]) for j in range(1, n + 1)]
-    placements = _link_placements(tree, W, frames, merge_fixed, tol)
-    _check_right_angles(document, frames, tol)
-    numbers = _Numbers(symbolic, wide=len(frames) >= 10)
-    columns = _geometry(tree, frames, numbers)
-    dynamics = _dynamics(tree, len(frames), placements, tol, numbers)
-    Z = _snap_rotation(W[0], tol)
-    G = _gravity(Z, gravity, tol, numbers)
+    with recording() as snapped:
+        lines = _axis_lines(tree)
+        W, params = _place_frames(tree, lines, tol, floating)
+        n = len(tree.moving)
+        frames = [(tree.ant[j - 1], 1 if tree.moving[j - 1].type == "prismatic" else 0,
+                   params[j - 1]) for j in range(1, n + 1)]
+        placements = _link_placements(tree, W, frames, merge_fixed, tol)
+        _check_right_angles(document, frames, tol)
+        numbers = _Numbers(symbolic, wide=len(frames) >= 10)
+        columns = _geometry(tree, frames, numbers)
+        dynamics = _dynamics(tree, len(frames), placements, tol, numbers, floating)
+        if floating:
+            base: dict[str, Any] = dict(FLOATING_BASE)  # Any: from_table takes **base
+        else:
+            with place("Z"):
+                Z = _snap_rotation(W[0], tol)
+            base = {"G": _gravity(Z, gravity, tol, numbers), "Z": _base_placement(Z)}
     try:
         robot = Robot.from_table(
             document.name, ant=columns["ant"], sigma=columns["sigma"],
             gamma=columns["gamma"], b=columns["b"], alpha=columns["alpha"], d=columns["d"],
-            theta=columns["theta"], r=columns["r"], dynamics=dynamics, G=G,
-            Z=_base_placement(Z))
+            theta=columns["theta"], r=columns["r"], dynamics=dynamics,
+            is_floating=floating, **base)
     except RobotError as error:
         raise document.error(f"the MDH robot is not valid: {error}") from None
     return UrdfMapping(robot=robot, values=numbers.values,
                        joints={joint.name: j for j, joint in enumerate(tree.moving, start=1)},
                        links=placements, limits=_limits(tree), locked=dict(lock or {}),
-                       document=document)
+                       document=document, snapped=tuple(snapped))
 
 
 def load_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
               tol: float = 1e-9, lock: Mapping[str, float] | None = None,
               merge_fixed: bool = False, mimic: str = "refuse",
-              gravity: float = STANDARD_GRAVITY) -> Robot:
+              gravity: float = STANDARD_GRAVITY, floating: bool = False) -> Robot:
     """Read a URDF as an MDH robot (:func:`read_urdf` says how; this returns the robot).
 
     With ``symbolic=True`` the constants are named (``D3``, ``XX2``…): their numbers are
@@ -210,4 +237,4 @@ def load_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
     r1
     """
     return read_urdf(source, symbolic=symbolic, tol=tol, lock=lock, merge_fixed=merge_fixed,
-                     mimic=mimic, gravity=gravity).robot
+                     mimic=mimic, gravity=gravity, floating=floating).robot

@@ -1,10 +1,12 @@
-"""The numbers of a URDF conversion: rounded, made exact near zero and right angles, named.
+"""The numbers of a URDF conversion: made exact near zero and right angles, named.
 
 A URDF gives floating-point lengths and angles; the customised models (guide §1.3 for the
 frames, §3.5.2 for the parameters) lose the terms they should only when zeros are exact
-zeros and right angles exact ``pi/2``.  Lengths and angles keep 12 decimals, dynamic
-parameters 12 digits of their link's largest; ``symbolic=True`` names each non-zero number
-(``_Numbers``).  Private helpers of :mod:`symoro.io.urdf_mdh` and its writer.
+zeros and right angles exact ``pi/2``.  Everything else keeps every bit of the float64 the
+file's numbers give (nothing is rounded to a number of digits); each value made exact is
+recorded, with what it was (:class:`~symoro.io.urdf_mapping.Snap`), while
+:func:`recording` is active.  ``symbolic=True`` names each non-zero number (``_Numbers``).
+Private helpers of :mod:`symoro.io.urdf_mdh` and its writer.
 
 Examples
 --------
@@ -15,17 +17,56 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import math
+from contextvars import ContextVar
+from typing import Iterator
 
 import numpy as np
 import sympy
 
+from symoro.io.urdf_mapping import Snap
 from symoro.robot import indexed_name
 
 __all__: list[str] = []
 
-_DIGITS = 12
 _E1, _E2, _E3 = np.eye(3)
+#: An entry of a rotation this close to 0 is the round-off of products of sines and cosines.
+_ROUND_OFF = 1e-15
+
+# why a context variable: the snapping happens deep in the geometry (common normals,
+# decompositions) that knows nothing of frames; read_urdf names the place and collects
+_SNAPS: ContextVar[list[Snap] | None] = ContextVar("urdf_snaps", default=None)
+_PLACE: ContextVar[str] = ContextVar("urdf_place", default="")
+
+
+@contextlib.contextmanager
+def recording() -> Iterator[list[Snap]]:
+    """Collect every value the snapping functions make exact (in order)."""
+    snaps: list[Snap] = []
+    token = _SNAPS.set(snaps)
+    try:
+        yield snaps
+    finally:
+        _SNAPS.reset(token)
+
+
+@contextlib.contextmanager
+def place(where: str) -> Iterator[None]:
+    """Name the place (``frame 3``, ``link 2``) of the values snapped inside."""
+    token = _PLACE.set(where)
+    try:
+        yield
+    finally:
+        _PLACE.reset(token)
+
+
+def _record(what: str, value: float, exact: float) -> None:
+    snaps = _SNAPS.get()
+    if snaps is not None and value != exact:
+        where = _PLACE.get()
+        snaps.append(Snap(f"{what} of {where}" if where else what, float(value),
+                          float(exact)))
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -37,36 +78,28 @@ def _inverse(T: np.ndarray) -> np.ndarray:
     return np.linalg.inv(T)
 
 
-def _clean(x: float) -> float:
-    value = float(f"{x:.{_DIGITS}g}")
-    return 0.0 if value == 0 else value
+def _zero(x: float, small: bool, what: str) -> float:
+    """0 when ``small`` (recorded), else x as it is (without a negative zero)."""
+    if small:
+        _record(what, x, 0.0)
+        return 0.0
+    return 0.0 if x == 0 else float(x)
 
 
-def _on_grid(x: float, scale: float) -> float:
-    """x to 12 digits of ``scale`` (the largest of its kind in a link): products of inertia
-    much smaller than the moments keep what double precision knows of them, and no more."""
-    unit = scale * 10.0 ** -_DIGITS
-    return _clean(round(x / unit) * unit)
+def _snap_length(x: float, tol: float, what: str = "a length") -> float:
+    return _zero(x, abs(x) <= tol, what)
 
 
-def _round(x: float) -> float:
-    """A length (m) or an angle (rad) to 12 decimals: round-off gone, no precision lost
-    that double precision had on a robot's scale."""
-    value = round(x, _DIGITS)
-    return 0.0 if value == 0 else value
-
-
-def _snap_length(x: float, tol: float) -> float:
-    return 0.0 if abs(x) <= tol else _round(x)
-
-
-def _snap_angle(a: float, tol: float) -> float:
+def _snap_angle(a: float, tol: float, what: str = "an angle") -> float:
     """An angle in (−π, π], exactly k·π/2 when within ``tol`` of it."""
     a = math.remainder(a, 2 * math.pi)
     k = round(a / (math.pi / 2))
     if abs(a - k * math.pi / 2) <= tol:
-        return {0: 0.0, 1: math.pi / 2, 2: math.pi, -1: -math.pi / 2, -2: math.pi}[k]
-    return _round(a)
+        exact = {0: 0.0, 1: math.pi / 2, 2: math.pi, -1: -math.pi / 2, -2: math.pi}[k]
+        if abs(a) != abs(exact):  # ±π is the same angle
+            _record(what, a, exact)
+        return exact
+    return 0.0 if a == 0 else a
 
 
 def _frame_with_z(z: np.ndarray, x_hint: np.ndarray) -> np.ndarray:
@@ -81,15 +114,21 @@ def _frame_with_z(z: np.ndarray, x_hint: np.ndarray) -> np.ndarray:
 
 def _snap_rotation(T: np.ndarray, tol: float) -> np.ndarray:
     """T with its rotation made an exact signed permutation when within tol of one, and
-    its numbers cleaned."""
+    its translations within tol of zero made zero."""
     T = T.copy()
     R = T[:3, :3]
     rounded = np.round(R)
     if np.all(np.abs(R - rounded) <= tol) and abs(abs(np.linalg.det(rounded)) - 1) < 0.5:
+        for (row, col), value in np.ndenumerate(R):
+            if value != rounded[row, col]:
+                _record(f"R{row + 1}{col + 1}", value, float(rounded[row, col]))
         T[:3, :3] = rounded + 0.0
-    else:
-        T[:3, :3] = np.vectorize(_round)(R)
-    T[:3, 3] = [_snap_length(v, tol) for v in T[:3, 3]]
+    else:  # a turned base: only round-off zeros (rpy of a file written by symoro) go
+        for (row, col), value in np.ndenumerate(R):
+            if 0 < abs(value) <= min(tol, _ROUND_OFF):
+                _record(f"R{row + 1}{col + 1}", value, 0.0)
+                T[row, col] = 0.0
+    T[:3, 3] = [_snap_length(v, tol, f"P{k}") for k, v in enumerate(T[:3, 3], start=1)]
     return T
 
 

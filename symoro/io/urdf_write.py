@@ -1,11 +1,14 @@
 """Writing a robot as a URDF: one link per MDH frame, its joint placed at q = 0.
 
-The writer inverts :func:`symoro.io.urdf_mdh.read_urdf` on the robots it can: a fixed-base
-tree (guide §1.4) without flexible joints.  Joint j is placed by ``mdh_matrix`` of frame j's
-constants at q = 0 (guide eq. 1.2 and §1.4, eq. 1.3) with its axis along z, so the URDF joint
-positions are the MDH joint variables; link j's ``<inertial>`` is at its centre of mass with
-the inertia about it (guide §3.5.1); the placement Z of frame 0 is a fixed joint from a world
-link, turned so that gravity points along −z.
+The writer inverts :func:`symoro.io.urdf_mdh.read_urdf` on the robots it can: a tree (guide
+§1.4) on a fixed or a floating base, without flexible joints.  Joint j is placed by
+``mdh_matrix`` of frame j's constants at q = 0 (guide eq. 1.2 and §1.4, eq. 1.3) with its
+axis along z, so the URDF joint positions are the MDH joint variables; link j's
+``<inertial>`` is at its centre of mass with the inertia about it (guide §3.5.1); the
+placement Z of frame 0 is a fixed joint from a world
+link, turned so that gravity points along −z.  A floating base is the root link itself,
+link 0 with its inertia, as URDF tools expect (they add the free joint: Pinocchio's
+``JointModelFreeFlyer``, ``read_urdf(..., floating=True)``).
 
 Examples
 --------
@@ -31,6 +34,9 @@ from symoro.io.urdf_mapping import JointLimit
 from symoro.io.urdf_numbers import _E1, _E3, _frame_with_z, _inverse
 from symoro.robot import MOMENT_FIELDS, TRANSFORM_FIELDS, Robot
 
+#: Relative size of the round-off left by the parallel-axis theorem (a few ulps of 1).
+_ROUND_OFF = 1e-14
+
 __all__ = ["urdf_document", "save_urdf"]
 
 
@@ -45,8 +51,9 @@ def _check_writable(robot: Robot) -> None:
     if robot.n_loops:
         raise ValueError(f"{robot.name}: URDF describes trees only; this robot has "
                          f"{robot.n_loops} closed loop(s)")
-    if robot.has_moving_base:
-        raise ValueError(f"{robot.name}: a floating or mobile base has no URDF form here")
+    if robot.is_mobile:
+        raise ValueError(f"{robot.name}: a wheeled mobile base has no URDF form here (its "
+                         "rolling constraints are not URDF joints)")
     flexible = [joint.j for joint in robot.joints if joint.eta]
     if flexible:
         raise ValueError(f"{robot.name}: URDF has no flexible joints (eta = 1 at joint(s) "
@@ -79,20 +86,35 @@ def _link_inertial(robot: Robot, j: int) -> UrdfInertial | None:
     c = ms / m if m else np.zeros(3)
     T = np.eye(4)
     T[:3, 3] = c
-    return UrdfInertial(mass=m, origin=T, inertia=inertia_about_com(m, c, J))
+    about_com = inertia_about_com(m, c, J)
+    # the parallel-axis subtraction leaves round-off where the link is a point mass (or
+    # a product vanishes): exact zeros, not -4e-15 that readers take for a negative moment
+    scale = max(float(np.abs(J).max()), m * float(c @ c))
+    about_com[np.abs(about_com) <= _ROUND_OFF * scale] = 0.0
+    return UrdfInertial(mass=m, origin=T, inertia=about_com)
 
 
 def _joint_limit(kind: str, given: JointLimit | None) -> tuple[str, UrdfLimit | None]:
-    """The URDF type and ``<limit>`` of a moving or fixed joint: a revolute joint without
-    position limits is continuous; a prismatic one needs a limit, zero bounds if none."""
-    limit = None
-    if given is not None:
-        limit = UrdfLimit(given.lower, given.upper, given.effort, given.velocity)
-    if kind == "revolute" and (limit is None or limit.lower is None):
+    """The URDF type and ``<limit>`` of a moving or fixed joint, as urdfdom reads them.
+
+    A revolute joint without position bounds is continuous, with a ``<limit>`` only when an
+    effort or a velocity bound is known; revolute and prismatic joints need one.  urdfdom
+    requires both effort and velocity in a ``<limit>``: a missing one is written 0
+    (missing bounds are urdfdom's 0 too).
+    """
+    known = given is not None and any(
+        value is not None for value in (given.lower, given.upper, given.effort, given.velocity))
+    if kind == "revolute" and (not known or given is None or given.lower is None
+                               or given.upper is None):
         kind = "continuous"
-    if kind == "prismatic" and limit is None:
-        limit = UrdfLimit(effort=0.0, velocity=0.0)
-    return kind, limit
+    if kind == "fixed" or (kind == "continuous" and (
+            not known or given is None or (given.effort is None and given.velocity is None))):
+        return kind, None
+    lower = given.lower if given is not None and kind != "continuous" else None
+    upper = given.upper if given is not None and kind != "continuous" else None
+    effort = given.effort if given is not None and given.effort is not None else 0.0
+    velocity = given.velocity if given is not None and given.velocity is not None else 0.0
+    return kind, UrdfLimit(lower, upper, effort, velocity)
 
 
 def _constants_at_zero(robot: Robot, j: int) -> list[float]:
@@ -138,9 +160,13 @@ def urdf_document(robot: Robot, values: Mapping[str, float] | None = None, *,
     link_names = dict(link_names or {})
     joint_names = dict(joint_names or {})
     names = {j: link_names.get(j, f"link{j}") for j in range(robot.nf + 1)}
-    links = {names[0]: UrdfLink(names[0])}
     joints: dict[str, UrdfJoint] = {}
-    world = _world_placement(robot)
+    if robot.is_floating:  # the root link is the base: URDF tools add the free joint
+        links = {names[0]: UrdfLink(names[0], inertial=_link_inertial(robot, 0))}
+        world = np.eye(4)
+    else:
+        links = {names[0]: UrdfLink(names[0])}
+        world = _world_placement(robot)
     if not np.array_equal(world, np.eye(4)):
         root = "world" if "world" not in names.values() else "world_root"
         links = {root: UrdfLink(root), **links}
@@ -168,12 +194,14 @@ def save_urdf(robot: Robot, values: Mapping[str, float] | None = None,
     centre of mass (``MS/M``) with the inertia about it; FV and FS are the joint's damping
     and friction, IA symoro's ``symoro:armature`` attribute (other readers ignore it).  The
     placement Z of frame 0 is a fixed joint from a ``world`` link, turned if needed so that
-    G points along −z of the world (URDF has no gravity of its own).
+    G points along −z of the world (URDF has no gravity of its own).  A floating robot's
+    root link is link 0 with its inertia, without a world link (read it back with
+    ``floating=True``; its base motion and gravity are inputs, not in the file).
 
     Parameters
     ----------
     robot : Robot
-        A fixed-base tree (no closed loop, no flexible joint).
+        A tree on a fixed or floating base (no closed loop, no flexible joint, no wheels).
     values : mapping, optional
         Numbers for the symbolic parameters.
     path : path, optional

@@ -273,7 +273,9 @@ class CBatchModel:
         self.__name__ = c.function_name(model)
         self.model_name = model.name
         self.inputs = tuple(s.name for s in model.inputs)
-        self.outputs = tuple(s.name for s in model.outputs)
+        self._computed = tuple(s.name for s in model.outputs)
+        self.constants = {name: float(value) for name, value in model.constants}
+        self.outputs = (*self._computed, *self.constants)
         self.arguments = {name: name for name in self.inputs}
         self._depends = _depends(model)
         self._offsets = _offsets(len(self.inputs))
@@ -281,7 +283,7 @@ class CBatchModel:
         self.source = (f"/* symoro batch library, built with: {command}\n"
                        f" * ({_version(compiler).replace('*/', '* /')}) */\n"
                        f"{model.to_c()}"
-                       f"{_batch_loop(self.__name__, len(self.inputs), len(self.outputs))}")
+                       f"{_batch_loop(self.__name__, len(self.inputs), len(self._computed))}")
         self._compiler = compiler
         self._open()
 
@@ -328,20 +330,21 @@ class CBatchModel:
                 pointers[i], steps[i] = column.ctypes.data, 1
             # with no state at all, one run (zeros) still gives the outputs of scalars alone
         runs = max(n, 1)
-        out = np.empty((len(self.outputs), runs))
+        out = np.empty((len(self._computed), runs))
         if self._function is None:  # an unpickled copy: loaded on its first call
             self._open()
         assert self._function is not None
         self._function(runs, pointers.ctypes.data, steps.ctypes.data, out.ctypes.data)
         if not arrays:
-            return dict(zip(self.outputs, out[:, 0].tolist(), strict=True))
+            return {**dict(zip(self._computed, out[:, 0].tolist(), strict=True)),
+                    **self.constants}
         varying = frozenset(arrays)
-        rows = out[:, :n].reshape((len(self.outputs), *shape))
+        rows = out[:, :n].reshape((len(self._computed), *shape))
         # the broadcast shape of each set of inputs, computed once per call (many outputs
         # share their set: with every input of the full shape, all share it)
         shapes: dict[frozenset[int], tuple[int, ...]] = {varying: shape}
         result: dict[str, Any] = {}
-        for j, name in enumerate(self.outputs):
+        for j, name in enumerate(self._computed):
             used = self._depends[j] & varying
             if not used:
                 result[name] = float(out[j, 0])
@@ -350,13 +353,14 @@ class CBatchModel:
             if own is None:
                 own = shapes[used] = np.broadcast_shapes(*(arrays[i].shape for i in used))
             result[name] = _restricted(rows[j], own)
+        result.update(self.constants)
         return result
 
     def __reduce__(self) -> tuple[Any, ...]:
         # a loaded library does not pickle: the copy is loaded (or built) again from the
         # source, through the same verified cache, when it is first called
         return (_from_source, (self.source, self.__name__, self.model_name, self.inputs,
-                               self.outputs, self._depends, self._compiler))
+                               self._computed, self._depends, self._compiler, self.constants))
 
     def __repr__(self) -> str:
         return (f"<CBatchModel {self.__name__}({', '.join(self.inputs)}) -> "
@@ -379,10 +383,13 @@ def _restricted(values: np.ndarray, shape: tuple[int, ...]) -> Any:
 
 def _from_source(source: str, name: str, model_name: str, inputs: tuple[str, ...],
                  outputs: tuple[str, ...], depends: list[frozenset[int]],
-                 compiler: tuple[str, ...]) -> CBatchModel:
+                 compiler: tuple[str, ...], constants: dict[str, float] | None = None
+                 ) -> CBatchModel:
     self = CBatchModel.__new__(CBatchModel)
     self.source, self.__name__, self.model_name = source, name, model_name
-    self.inputs, self.outputs, self._depends = inputs, outputs, depends
+    self.inputs, self._computed, self._depends = inputs, outputs, depends
+    self.constants = dict(constants or {})
+    self.outputs = (*outputs, *self.constants)
     self.arguments = {name: name for name in inputs}
     self._offsets = _offsets(len(inputs))
     self._compiler = compiler

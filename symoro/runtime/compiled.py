@@ -95,7 +95,7 @@ class CompiledModel:
         self.__doc__ = module.__doc__
         self.model_name = model.name
         self.inputs = tuple(s.name for s in model.inputs)
-        self.outputs = tuple(s.name for s in model.outputs)
+        self.outputs = (*(s.name for s in model.outputs), *(name for name, _ in model.constants))
         # the printer's own mapping: two names made safe may need a suffix (if, if_)
         renames = rename_map(set(model.inputs) | model.defined)
         self.arguments = {s.name: renames.get(s, s).name for s in model.inputs}

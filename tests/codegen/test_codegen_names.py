@@ -87,7 +87,9 @@ def test_hostile_names_compile_in_c_and_agree_with_python(tmp_path):
         python_function = import_python(model, tmp_path)
         renames = rename_map(set(model.inputs) | model.defined)
         arguments = {renames.get(s, s).name: values[s.name] for s in model.inputs}
-        for got in (c_function(values), python_function(**arguments)):
-            assert got.keys() == expected.keys()
-            for name, value in expected.items():
-                assert got[name] == pytest.approx(value, rel=1e-9, abs=1e-9)
+        computed = {s.name for s in model.outputs}  # the C listing has no constant outputs
+        for got, names in ((c_function(values), computed), (python_function(**arguments),
+                                                            set(expected))):
+            assert got.keys() == names and names <= expected.keys()
+            for name in names:
+                assert got[name] == pytest.approx(expected[name], rel=1e-9, abs=1e-9)

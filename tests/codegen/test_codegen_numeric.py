@@ -190,7 +190,8 @@ def test_c_compiles_cleanly_without_pruning_and_without_inputs(tmp_path):
     (c_function,) = compile_c([constant], tmp_path)
     got = c_function({})
     assert got == pytest.approx(reference_outputs(constant, {}), abs=TOL)
-    assert constant.evaluate({}) == pytest.approx(got, abs=TOL)
+    assert {k: v for k, v in constant.evaluate({}).items() if k in got} == pytest.approx(
+        got, abs=TOL)
 
 
 def test_c_comment_lists_inputs_outputs_and_cost_and_main_program_runs(tmp_path):

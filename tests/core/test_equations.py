@@ -124,7 +124,9 @@ def test_pruned_keeps_exactly_what_outputs_and_result_need():
     both = sm.dgm(tree, [2, 4])
     one = dataclasses.replace(both, outputs=tuple(s for s in both.outputs
                                                   if s.name.startswith("T0_4_")),
-                              result=both.result[4:, :])
+                              result=both.result[4:, :],
+                              constants=tuple(c for c in both.constants
+                                              if c[0].startswith("T0_4_")))
     names = {s.name for s, _ in one.pruned().equations}
     assert not any(n.startswith("T0_2_") for n in names)
     assert {"C1", "S1"} <= names and len(names) < len(both)

@@ -174,7 +174,7 @@ MALFORMED = {
     "underscore": (robot(joint("j", "a", "b", rpy="1_0 0 0")), "not a decimal number",
                    '<joint name="j"> <origin>'),
     "two origins": ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" '
-                    'type="fixed"><parent link="a"/><child link="b"/><origin/><origin/>'
+                    'type="fixed"><parent link="a"/><child link="b"/><origin/><origin xyz="1 0 0"/>'
                     '</joint></robot>', "more than one <origin>", '<joint name="j">'),
     "inertial without mass": ('<robot name="r"><link name="a"><inertial>' + INERTIA
                               + '</inertial></link></robot>', "without <mass>",

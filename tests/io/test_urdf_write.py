@@ -70,7 +70,7 @@ def test_sample_robots_through_urdf(name, rng):
 
 @pytest.mark.parametrize("name, reason", [
     ("sr400", "trees only"), ("akr3000", "trees only"), ("highspeed", "flexible"),
-    ("mobile", "floating or mobile base"), ("satellite", "floating or mobile base")])
+    ("mobile", "wheeled mobile base")])
 def test_what_urdf_cannot_hold_is_refused(name, reason):
     with pytest.raises(ValueError, match=reason):
         sm.save_urdf(sm.robots.load(name), sm.robots.values(name))
