@@ -648,9 +648,10 @@ class _Reader:
         dynamics = self.child(element, "dynamics")
         if dynamics is None:
             return 0.0, 0.0, 0.0
-        return (self.number(dynamics, "damping", element, 0.0),
-                self.number(dynamics, "friction", element, 0.0),
-                self.number(dynamics, f"{{{SYMORO_NAMESPACE}}}armature", element, 0.0))
+        bound = (MAX_MASS, "(SI units)")
+        return (self.number(dynamics, "damping", element, 0.0, bound),
+                self.number(dynamics, "friction", element, 0.0, bound),
+                self.number(dynamics, f"{{{SYMORO_NAMESPACE}}}armature", element, 0.0, bound))
 
     def document(self, directory: str | None, text: str) -> UrdfDocument:
         root = self.root
