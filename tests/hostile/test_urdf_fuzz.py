@@ -105,7 +105,8 @@ _SANE = {"inertial": "", "mass": "1", "ixx": "1", "damping": "0.1"}
 
 
 @pytest.mark.parametrize("field, value, reason", [
-    ("inertial", '<origin xyz="2e6 0 0"/>', "<link name=\"b\"> <origin>.*2e6 is more than the 1e.06 m"),
+    ("inertial", '<origin xyz="2e6 0 0"/>',
+     '<link name="b"> <origin>.*2e6 is more than the 1e.06 m'),
     ("mass", "1e12", "<mass>.*1e12 is more than the 1e.09 kg"),
     ("ixx", "1e300", "<inertia>.*1e300 is more than the 1e.15 kg m²"),
     ("damping", "1e308", "<dynamics>.*1e308 is more than the 1e.09"),
