@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -116,15 +117,22 @@ def _in_frame(T: np.ndarray, line: tuple[np.ndarray, np.ndarray]
     return R.T @ (line[0] - o), R.T @ line[1]
 
 
-def _decompose(T: np.ndarray, tol: float) -> tuple[float, ...]:
+def _decompose(T: np.ndarray, tol: float, reach: float = math.inf) -> tuple[float, ...]:
     """γ, b, α, d, θ, r of a fixed frame placed by T in its antecedent, near enough.
 
     Angles and lengths are made exact within :data:`FIXED_FRAME_TOL` (the URDF link's offset keeps
     its exact placement): the common normal of two almost parallel axes lies far away, and
-    URDF files often round π/2 to nine digits.
+    URDF files often round π/2 to nine digits.  A frame whose common normal with its
+    antecedent's axis lies beyond ``reach`` is placed with its z along the antecedent's
+    (γ = α = 0): a link's frame is free, its offset keeps its placement.
     """
     angle_tol = max(tol, FIXED_FRAME_TOL)
     gamma, b, alpha, d = _normal_parameters(T[:3, 3], T[:3, 2], angle_tol)
+    if abs(b) > reach:  # as if z were the antecedent's: what reading it back gives
+        gamma, b, alpha, d = _normal_parameters(T[:3, 3], _E3, angle_tol)
+        N = _inverse(mdh_matrix(gamma, b, alpha, d, 0.0, 0.0))
+        return gamma, b, alpha, d, 0.0, _snap_length(float(N[2, :3] @ T[:3, 3] + N[2, 3]),
+                                                     tol, "r")
     N = _inverse(mdh_matrix(gamma, b, alpha, d, 0.0, 0.0)) @ T
     theta = _snap_angle(math.atan2(N[1, 0], N[0, 0]), angle_tol, "theta")
     return gamma, b, alpha, d, theta, _snap_length(N[2, 3], tol, "r")
@@ -149,90 +157,158 @@ def _axis_lines(tree: _Tree) -> list[tuple[np.ndarray, np.ndarray]]:
     return lines
 
 
-def _check_reach(tree: _Tree, j: int, k: int, offset: float, near: np.ndarray,
-                 tol: float) -> None:
-    """Warn when the common normal of two almost parallel axes lies far from them."""
-    reach = 100.0 * (float(np.linalg.norm(near)) + 1e-3)
-    if abs(offset) > reach:
-        names = [tree.moving[i - 1].name if i else f"the base {tree.root}" for i in (j, k)]
-        warnings.warn(
-            f"{tree.document.file}: the axes of joints '{names[0]}' and '{names[1]}' are "
-            f"almost parallel: their common normal lies {abs(offset):.3g} m away (exact, but "
-            f"a large constant); a larger tol (now {tol:g}) makes them parallel",
-            UrdfWarning, stacklevel=4)
+#: A common normal farther than this many times the robot's size from the links is not
+#: used: a fixed frame is put between the two almost parallel axes instead.
+REACH_FACTOR = 10.0
+
+
+@dataclass
+class _Placed:
+    """The frames laid on a URDF tree: world placements ``W[f]`` at q = 0 (``W[0]`` frame 0),
+    ``frames[f - 1] = (a(f), σf, (γ, b, α, d, θ, r))`` and ``frame_of[j]``, the MDH frame of
+    moving joint j (``tree.moving[j - 1]``; 0 for the base)."""
+
+    W: list[np.ndarray]
+    frames: list[tuple[int, int, tuple[float, ...]]]
+    frame_of: dict[int, int]
+
+
+def _size(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]]) -> float:
+    """The robot's size at q = 0: the farthest link origin or axis point from the root (at
+    least 0.1 m, so that a robot drawn at one point still has a scale)."""
+    points = [T[:3, 3] for T in tree.pose.values()] + [point for point, _ in lines]
+    return max([0.1] + [float(np.linalg.norm(point)) for point in points])
+
+
+def _towards(P: np.ndarray, line: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The line through P's origin, normal to P's z, that cuts ``line`` (an axis almost
+    parallel to z): the axis of a fixed frame whose common normals with both lie near P."""
+    p, w = _in_frame(P, line)
+    q = p - (p[2] / w[2]) * w  # where the line crosses P's xy plane
+    u = np.array([q[0], q[1], 0.0])
+    direction = _unit(u) if np.linalg.norm(u) > 1e-12 else _E1
+    return P[:3, 3].copy(), P[:3, :3] @ direction
+
+
+def _warn_far(tree: _Tree, names: tuple[str, str],
+              lines: tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
+              distance: float, reach: float, tol: float) -> None:
+    angle = math.asin(min(1.0, float(np.linalg.norm(np.cross(lines[0][1], lines[1][1])))))
+    warnings.warn(
+        f"{tree.document.file}: the axes of {names[0]} and {names[1]} are almost parallel "
+        f"({angle:.2g} rad apart): their common normal lies {distance:.3g} m away, beyond "
+        f"{reach:.3g} m (10 times the robot's size); a fixed frame (sigma = 2) is put "
+        f"between them, so that every frame stays near the links and the model is exact "
+        f"(tol={10 ** math.ceil(math.log10(angle)):g}, now {tol:g}, would make them "
+        f"parallel instead, moving the links by up to that angle times their distance)",
+        UrdfWarning, stacklevel=5)
 
 
 def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: float,
-                  floating: bool = False
-                  ) -> tuple[list[np.ndarray], list[tuple[float, ...]]]:
-    """World placements W[0..n] at q = 0 and the constants (γ, b, α, d, θ, r) of frames
-    1..n, frame by frame from the base (guide §1.4).
+                  floating: bool = False) -> _Placed:
+    """The frames of the moving joints, placed frame by frame from the base (guide §1.4).
 
     A fixed base puts frame 0 at frame 1 for q1 = 0 (frame 1's constants vanish); a
     floating base keeps frame 0 at the root link's frame, where the base twist is given,
-    and places frame 1 in it like any other frame."""
+    and places frame 1 in it like any other frame.  Where two axes are almost parallel and
+    their common normal lies beyond :data:`REACH_FACTOR` times the robot's size, a fixed
+    frame is put between them whose axis cuts both near the links (:func:`_towards`): the
+    constants stay of the robot's size and the placements exact.
+    """
     n = len(tree.moving)
-    first_child: dict[int, int] = {}
-    for j in range(n, 0, -1):
-        first_child[tree.ant[j - 1]] = j
-    W = [np.eye(4)] * (n + 1)
-    params: list[tuple[float, ...]] = []
+    reach = REACH_FACTOR * _size(tree, lines)
+    # nodes 1..n are the moving joints; fixed frames put between axes are n+1, n+2, ...
+    ant = {j: tree.ant[j - 1] for j in range(1, n + 1)}
+    line = {j: lines[j - 1] for j in range(1, n + 1)}
+    sigma = {j: 1 if tree.moving[j - 1].type == "prismatic" else 0 for j in range(1, n + 1)}
+    label = {j: f"joint '{tree.moving[j - 1].name}'" for j in range(1, n + 1)}
+    label[0] = f"the base '{tree.root}'"
+    children: dict[int, list[int]] = {j: [] for j in range(0, n + 1)}
+    for j in range(1, n + 1):
+        children[ant[j]].append(j)
+    order = list(range(1, n + 1))  # depth first already; inserted frames go before a child
+    W = {0: np.eye(4)}
+    params: dict[int, tuple[float, ...]] = {}
+
+    def insert(h: int, k: int, P: np.ndarray) -> int:
+        """A fixed frame between h and its child k, its axis through P's origin."""
+        f = max(label) + 1
+        ant[f], line[f], sigma[f] = h, _towards(P, line[k]), 2
+        label[f] = f"the fixed frame before {label[k]}"
+        children[h][children[h].index(k)] = f
+        children[f], ant[k] = [k], f
+        order.insert(order.index(k), f)
+        return f
 
     def own(j: int, N: np.ndarray) -> tuple[float, float]:
-        k = first_child.get(j)
-        if k is None:
+        if not children[j]:
             return _own_parameters(None, tol)
-        successor = _in_frame(N, lines[k - 1])
-        theta, r = _own_parameters(successor, tol)
-        _check_reach(tree, j, k, r, successor[0], tol)
+        k = children[j][0]
+        theta, r = _own_parameters(_in_frame(N, line[k]), tol)
+        if abs(r) > reach:
+            _warn_far(tree, (label[j], label[k]), (line[j], line[k]), abs(r), reach, tol)
+            f = insert(j, k, N)
+            theta, r = _own_parameters(_in_frame(N, line[f]), tol)
         return theta, r
 
-    start = 1
-    if not floating:  # frame 1: on its axis through the URDF joint origin, x from world x
-        N = np.eye(4)
-        N[:3, :3] = _frame_with_z(lines[0][1], _E1)
-        N[:3, 3] = lines[0][0]
-        with place("frame 1"):
-            W[0] = W[1] = N @ mdh_matrix(0, 0, 0, 0, *own(1, N))
-        params.append((0.0,) * 6)
-        start = 2
-    for j in range(start, n + 1):
-        h = tree.ant[j - 1]
-        P = W[h]
-        p, w = _in_frame(P, lines[j - 1])
-        with place(f"frame {j}"):
-            gamma, b, alpha, d = _normal_parameters(p, w, tol)
-            _check_reach(tree, h if floating else h or 1, j, b, p, tol)
+    i = 0
+    while i < len(order):
+        j = order[i]
+        h = ant[j]
+        with place(label[j] if sigma[j] == 2 else f"the frame of {label[j]}"):
+            if j == 1 and not floating:  # on its axis through the URDF joint origin
+                N = np.eye(4)
+                N[:3, :3] = _frame_with_z(line[1][1], _E1)
+                N[:3, 3] = line[1][0]
+                W[0] = W[1] = N @ mdh_matrix(0, 0, 0, 0, *own(1, N))
+                params[1] = (0.0,) * 6
+                i += 1
+                continue
+            P = W[h]
+            gamma, b, alpha, d = _normal_parameters(*_in_frame(P, line[j]), tol)
+            first = children[h][0] == j and (h or not floating)
+            if not first and abs(b) > reach and sigma[j] != 2:
+                _warn_far(tree, (label[h], label[j]), ((P[:3, 3], P[:3, 2]), line[j]), abs(b),
+                          reach, tol)
+                insert(h, j, P)
+                continue  # the inserted frame, now order[i], is placed first
             N = P @ mdh_matrix(gamma, b, alpha, d, 0, 0)
             theta, r = own(j, N)
         W[j] = N @ mdh_matrix(0, 0, 0, 0, theta, r)
-        params.append((gamma, b, alpha, d, theta, r))
-    return W, params
+        params[j] = (gamma, b, alpha, d, theta, r)
+        i += 1
+    number = {node: k for k, node in enumerate(order, start=1)}
+    number[0] = 0
+    return _Placed(W=[W[0]] + [W[node] for node in order],
+                   frames=[(number[ant[node]], sigma[node], params[node]) for node in order],
+                   frame_of={j: number[j] for j in range(0, n + 1)})
 
 
-def _link_placements(tree: _Tree, W: list[np.ndarray],
-                     frames: list[tuple[int, int, tuple[float, ...]]], merge_fixed: bool,
-                     tol: float) -> dict[str, LinkPlacement]:
+def _link_placements(tree: _Tree, placed: _Placed, merge_fixed: bool, tol: float
+                     ) -> dict[str, LinkPlacement]:
     """Each URDF link's MDH frame and placement there, in the file's order of the links.
 
-    The welded links not on the base become fixed frames (σ = 2) appended to ``W`` and
-    ``frames`` by body, then in the file's order, or, with ``merge_fixed``, are placed in
-    their body's frame.
+    The welded links not on the base become fixed frames (σ = 2) appended to ``placed`` by
+    body, then in the file's order, or, with ``merge_fixed``, are placed in their body's
+    frame.
     """
+    W, frames, frame_of = placed.W, placed.frames, placed.frame_of
+    reach = REACH_FACTOR * _size(tree, [])
     placements = {tree.root: LinkPlacement(0, _inverse(W[0]))}
     for j, joint in enumerate(tree.moving, start=1):
-        placements[joint.child] = LinkPlacement(j, _inverse(W[j]) @ tree.pose[joint.child])
+        f = frame_of[j]
+        placements[joint.child] = LinkPlacement(f, _inverse(W[f]) @ tree.pose[joint.child])
     for name, body in tree.body.items():
         if body == 0 and name not in placements:  # welded to the base
             placements[name] = LinkPlacement(0, _inverse(W[0]) @ tree.pose[name])
     for name in tree.fixed:  # by body, then in the file's order
-        body = tree.body[name]
+        body = frame_of[tree.body[name]]
         offset = _inverse(W[body]) @ tree.pose[name]
         if merge_fixed:
             placements[name] = LinkPlacement(body, offset)
             continue
-        with place(f"frame {len(frames) + 1} (link {name})"):
-            constants = _decompose(offset, tol)
+        with place(f"the frame of link '{name}'"):
+            constants = _decompose(offset, tol, reach)
         W.append(W[body] @ mdh_matrix(*constants))
         frames.append((body, 2, constants))
         placements[name] = LinkPlacement(len(frames), _inverse(W[-1]) @ tree.pose[name])

@@ -80,12 +80,14 @@ def _moment_values(ms: np.ndarray, m: float, tol: float) -> list[float]:
 
 
 def _dynamics(tree: _Tree, nf: int, placements: dict[str, LinkPlacement], tol: float,
-              numbers: _Numbers, floating: bool = False) -> dict[str, list[sympy.Expr]]:
+              numbers: _Numbers, floating: bool = False,
+              frame_of: dict[int, int] | None = None) -> dict[str, list[sympy.Expr]]:
     """The dynamic columns XX … CZ of frames 1..nf, and of the base (link 0) when it floats
-    (the inertials summed in each frame)."""
+    (the inertials summed in each frame; ``frame_of[j]`` is moving joint j's frame)."""
     mass, moment, inertia = _frame_inertials(tree, nf, placements, floating)
     columns: dict[str, list[sympy.Expr]] = {key: [] for key in DYNAMIC_FIELDS}
-    joints = {j: joint for j, joint in enumerate(tree.moving, start=1)}
+    joints = {(frame_of[j] if frame_of else j): joint
+              for j, joint in enumerate(tree.moving, start=1)}
     for j in range(0 if floating else 1, nf + 1):
         m = mass[j]
         with place(f"link {j}"):

@@ -189,21 +189,18 @@ def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
         raise document.error(f"the robot would have {count} MDH frames, more than "
                              f"{MAX_URDF_FRAMES} (symoro.io.urdf_mdh.MAX_URDF_FRAMES)")
     with recording() as snapped:
-        lines = _axis_lines(tree)
-        W, params = _place_frames(tree, lines, tol, floating)
-        n = len(tree.moving)
-        frames = [(tree.ant[j - 1], 1 if tree.moving[j - 1].type == "prismatic" else 0,
-                   params[j - 1]) for j in range(1, n + 1)]
-        placements = _link_placements(tree, W, frames, merge_fixed, tol)
+        placed = _place_frames(tree, _axis_lines(tree), tol, floating)
+        placements = _link_placements(tree, placed, merge_fixed, tol)
+        frames, frame_of = placed.frames, placed.frame_of
         _check_right_angles(document, frames, tol)
         numbers = _Numbers(symbolic, wide=len(frames) >= 10)
         columns = _geometry(tree, frames, numbers)
-        dynamics = _dynamics(tree, len(frames), placements, tol, numbers, floating)
+        dynamics = _dynamics(tree, len(frames), placements, tol, numbers, floating, frame_of)
         if floating:
             base: dict[str, Any] = dict(FLOATING_BASE)  # Any: from_table takes **base
         else:
             with place("Z"):
-                Z = _snap_rotation(W[0], tol)
+                Z = _snap_rotation(placed.W[0], tol)
             base = {"G": _gravity(Z, gravity, tol, numbers), "Z": _base_placement(Z)}
     try:
         robot = Robot.from_table(
@@ -214,8 +211,10 @@ def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
     except RobotError as error:
         raise document.error(f"the MDH robot is not valid: {error}") from None
     return UrdfMapping(robot=robot, values=numbers.values,
-                       joints={joint.name: j for j, joint in enumerate(tree.moving, start=1)},
-                       links=placements, limits=_limits(tree), locked=dict(lock or {}),
+                       joints={joint.name: frame_of[j]
+                               for j, joint in enumerate(tree.moving, start=1)},
+                       links=placements, limits=_limits(tree, frame_of),
+                       locked=dict(lock or {}),
                        document=document, snapped=tuple(snapped))
 
 

@@ -92,9 +92,11 @@ def _build_tree(document: UrdfDocument, lock: Mapping[str, float], mimic: str) -
     return tree
 
 
-def _limits(tree: _Tree) -> dict[int, JointLimit]:
+def _limits(tree: _Tree, frame_of: Mapping[int, int] | None = None) -> dict[int, JointLimit]:
+    """The ``<limit>`` of each moving joint by MDH frame (``frame_of[j]`` for joint j)."""
     limits = {}
-    for j, joint in enumerate(tree.moving, start=1):
+    for k, joint in enumerate(tree.moving, start=1):
+        j = frame_of[k] if frame_of else k
         limit = joint.limit or UrdfLimit()
         bounded = joint.type != "continuous"
         limits[j] = JointLimit(joint.name, limit.lower if bounded else None,

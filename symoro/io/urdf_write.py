@@ -125,15 +125,14 @@ def _constants_at_zero(robot: Robot, j: int) -> list[float]:
             for key in TRANSFORM_FIELDS]
 
 
-def _frame_joint(robot: Robot, j: int, names: Mapping[int, str], name: str,
-                 constants: list[float], given: JointLimit | None) -> UrdfJoint:
-    """URDF joint j, from its antecedent's link to link j, placed at q = 0 by
-    ``constants``."""
+def _frame_joint(robot: Robot, j: int, parent: str, child: str, name: str,
+                 origin: np.ndarray, given: JointLimit | None) -> UrdfJoint:
+    """URDF joint j, from the link ``parent`` to link j, placed at q = 0 by ``origin``."""
     frame = robot.frame(j)
     link = robot.link(j)
     kind, limit = _joint_limit(("revolute", "prismatic", "fixed")[frame.sigma], given)
     return UrdfJoint(
-        name, kind, names[frame.ant], names[j], mdh_matrix(*constants), _E3.copy(),
+        name, kind, parent, child, origin, _E3.copy(),
         limit=limit, damping=_number(link.FV, f"FV, link {j}"),
         friction=_number(link.FS, f"FS, link {j}"),
         armature=_number(link.IA, f"IA, link {j}"))
@@ -172,12 +171,24 @@ def urdf_document(robot: Robot, values: Mapping[str, float] | None = None, *,
         links = {root: UrdfLink(root), **links}
         joints[f"{names[0]}_placement"] = UrdfJoint(f"{names[0]}_placement", "fixed", root,
                                                     names[0], world, _E3)
+    # fixed frames between two joints (read_urdf puts them between almost parallel axes)
+    # are no links of their own: their placement goes into the next joints' origins
+    folded: dict[int, tuple[int, np.ndarray]] = {}
+    parents = {frame.ant for frame in robot.frames}
     for frame in robot.frames:
         j = frame.j
-        constants = _constants_at_zero(robot, j)  # before the inertial: the same first error
-        links[names[j]] = UrdfLink(names[j], inertial=_link_inertial(robot, j))
+        origin = mdh_matrix(*_constants_at_zero(robot, j))  # first: the same first error
+        inertial = _link_inertial(robot, j)
+        parent = frame.ant
+        if parent in folded:
+            parent, before = folded[parent]
+            origin = before @ origin
+        if frame.sigma == 2 and j in parents and inertial is None and j not in link_names:
+            folded[j] = (parent, origin)
+            continue
+        links[names[j]] = UrdfLink(names[j], inertial=inertial)
         name = joint_names.get(j, f"joint{j}")
-        joints[name] = _frame_joint(robot, j, names, name, constants,
+        joints[name] = _frame_joint(robot, j, names[parent], names[j], name, origin,
                                     limits.get(j) if limits else None)
     return UrdfDocument(name=robot.name, links=links, joints=joints)
 

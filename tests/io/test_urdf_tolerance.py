@@ -108,13 +108,13 @@ def test_numbers_keep_full_precision_and_the_snaps_are_listed():
     assert float(frame.d) == 0.12345678901234567
     assert frame.alpha in (sympy.pi / 2, -sympy.pi / 2)
     where = {snap.where: snap for snap in mapping.snapped}
-    alpha = where["alpha of frame 2"]
+    alpha = where["alpha of the frame of joint 'j2'"]
     assert abs(alpha.exact) == math.pi / 2 and abs(alpha.value) == 1.5707963267
     assert alpha.residual == alpha.exact - alpha.value and 0 < abs(alpha.residual) < 1e-10
     assert any(s.exact == 0.0 and abs(s.value) == pytest.approx(1e-12) for s in mapping.snapped)
     # a stricter tol keeps what was snapped, as it was in the file
     strict = sm.read_urdf(text, tol=1e-13)
-    assert not any(s.where == "alpha of frame 2" for s in strict.snapped)
+    assert not any(s.where == "alpha of the frame of joint 'j2'" for s in strict.snapped)
 
 
 def test_compile_returns_the_zero_outputs():
