@@ -29,7 +29,7 @@ from symoro.io.urdf_mdh import UrdfWarning
 __all__ = ["random_urdf", "robots_directory", "real_robot", "REAL_ROBOTS", "reference_model",
            "assert_same_robot", "random_configurations", "pin_vectors", "fast_world_dgm",
            "world_poses", "compare_kinematics", "compare_dynamics", "compare_floating",
-           "FLOATING_ROBOTS"]
+           "FLOATING_ROBOTS", "compare_inertia", "compare_ddm"]
 
 
 def _fmt(values) -> str:
@@ -383,3 +383,64 @@ def compare_floating(mapping: sm.UrdfMapping, rng: np.random.Generator, count: i
             ours[model.joints[model.getJointId(name)].idx_v] = out[f"GAM{j}"]
         errors["wrench"] = max(errors["wrench"], _relative(ours, tau))
     return errors
+
+
+def _joint_index(model, mapping: sm.UrdfMapping) -> dict[int, int]:
+    """MDH frame of each joint -> its velocity index in Pinocchio's model."""
+    return {j: model.joints[model.getJointId(name)].idx_v for name, j in mapping.joints.items()}
+
+
+def compare_inertia(mapping: sm.UrdfMapping, rng: np.random.Generator, count: int = 3
+                    ) -> float:
+    """Largest relative difference of symoro's inertia matrix A and Pinocchio's ``crba``
+    (plus the rotor inertias, none in a URDF) over ``count`` configurations."""
+    model = reference_model(mapping)
+    data = model.createData()
+    robot = mapping.numeric_robot
+    values = random_configurations(rng, robot, count)
+    inm = sm.inertia_matrix(robot)
+    index = _joint_index(model, mapping)
+    joints = list(robot.moving_joints)
+    error = 0.0
+    for k in range(count):
+        q, _, _ = pin_vectors(model, mapping, values, k)
+        theirs = pin.crba(model, data, q)
+        theirs = np.triu(theirs) + np.triu(theirs, 1).T
+        rows = [index[j] for j in joints]
+        ours = inm.numeric({s.name: values[s.name][k] for s in inm.inputs})
+        error = max(error, _relative(ours, theirs[np.ix_(rows, rows)]))
+    return error
+
+
+def compare_ddm(mapping: sm.UrdfMapping, rng: np.random.Generator, count: int = 2) -> float:
+    """Largest backward error ‖A q̈ + h − τ‖ / (‖A‖ ‖q̈‖ + ‖h‖ + ‖τ‖) of symoro's DDM q̈
+    with Pinocchio's A and h (``crba``, ``nle``): the DDM's own equation, which holds
+    whatever cond(A) (q̈ itself can only match ``aba`` to about cond(A)·1e-16)."""
+    model = reference_model(mapping)
+    data = model.createData()
+    robot = mapping.numeric_robot
+    values = random_configurations(rng, robot, count)
+    ddm = sm.ddm(robot).compile()
+    index = _joint_index(model, mapping)
+    error = 0.0
+    for k in range(count):
+        q, v, _ = pin_vectors(model, mapping, values, k)
+        torque = rng.uniform(-5, 5, model.nv)
+        state = {name: float(column[k]) for name, column in values.items()}
+        friction = model.damping * v + model.friction * np.sign(v)
+        for j, i in index.items():
+            state[robot.joint(j).GAM.name] = float(torque[i] + friction[i])
+        out = ddm(**{name: state[name] for name in ddm.inputs})
+        acc = np.zeros(model.nv)
+        for j, i in index.items():
+            acc[i] = out[f"QDP{j}"]
+        A = pin.crba(model, data, q)
+        A = np.triu(A) + np.triu(A, 1).T
+        h = pin.nle(model, data, q, v)
+        residual = A @ acc + h - torque
+        # the backward error: a light finger makes q̈ large and A ill-conditioned, and then
+        # the residual of any float64 solution scales with ‖A‖ ‖q̈‖, not with ‖τ‖
+        scale = np.linalg.norm(A, 2) * np.linalg.norm(acc) + np.linalg.norm(h) \
+            + np.linalg.norm(torque)
+        error = max(error, float(np.linalg.norm(residual) / scale))
+    return error

@@ -160,6 +160,10 @@ def _axis_lines(tree: _Tree) -> list[tuple[np.ndarray, np.ndarray]]:
 #: A common normal farther than this many times the robot's size from the links is not
 #: used: a fixed frame is put between the two almost parallel axes instead.
 REACH_FACTOR = 10.0
+#: Axes closer to parallel than this (rad), but beyond ``tol``, get the same fixed frame:
+#: the place of their common normal moves by the round-off of the numbers over the square
+#: of their angle (1e-16 / 1e-6: the tables of a file and of its saved copy would differ).
+ILL_CONDITIONED = 1e-3
 
 
 @dataclass
@@ -190,14 +194,22 @@ def _towards(P: np.ndarray, line: tuple[np.ndarray, np.ndarray]) -> tuple[np.nda
     return P[:3, 3].copy(), P[:3, :3] @ direction
 
 
+def _ill_conditioned(w: np.ndarray, tol: float) -> bool:
+    """An axis (direction ``w`` in a frame) almost parallel to that frame's z, beyond tol."""
+    return tol < math.hypot(w[0], w[1]) < ILL_CONDITIONED
+
+
 def _warn_far(tree: _Tree, names: tuple[str, str],
               lines: tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
               distance: float, reach: float, tol: float) -> None:
     angle = math.asin(min(1.0, float(np.linalg.norm(np.cross(lines[0][1], lines[1][1])))))
+    where = (f"their common normal lies {distance:.3g} m away, beyond {reach:.3g} m (10 times "
+             "the robot's size)" if distance > reach else
+             f"the place of their common normal is ill-conditioned (under {ILL_CONDITIONED:g} "
+             "rad)")
     warnings.warn(
         f"{tree.document.file}: the axes of {names[0]} and {names[1]} are almost parallel "
-        f"({angle:.2g} rad apart): their common normal lies {distance:.3g} m away, beyond "
-        f"{reach:.3g} m (10 times the robot's size); a fixed frame (sigma = 2) is put "
+        f"({angle:.2g} rad apart): {where}; a fixed frame (sigma = 2) is put "
         f"between them, so that every frame stays near the links and the model is exact "
         f"(tol={10 ** math.ceil(math.log10(angle)):g}, now {tol:g}, would make them "
         f"parallel instead, moving the links by up to that angle times their distance)",
@@ -244,8 +256,9 @@ def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: 
         if not children[j]:
             return _own_parameters(None, tol)
         k = children[j][0]
-        theta, r = _own_parameters(_in_frame(N, line[k]), tol)
-        if abs(r) > reach:
+        successor = _in_frame(N, line[k])
+        theta, r = _own_parameters(successor, tol)
+        if abs(r) > reach or _ill_conditioned(successor[1], tol):
             _warn_far(tree, (label[j], label[k]), (line[j], line[k]), abs(r), reach, tol)
             f = insert(j, k, N)
             theta, r = _own_parameters(_in_frame(N, line[f]), tol)
@@ -265,9 +278,11 @@ def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: 
                 i += 1
                 continue
             P = W[h]
-            gamma, b, alpha, d = _normal_parameters(*_in_frame(P, line[j]), tol)
+            relative = _in_frame(P, line[j])
+            gamma, b, alpha, d = _normal_parameters(*relative, tol)
             first = children[h][0] == j and (h or not floating)
-            if not first and abs(b) > reach and sigma[j] != 2:
+            if not first and sigma[j] != 2 and (abs(b) > reach
+                                                 or _ill_conditioned(relative[1], tol)):
                 _warn_far(tree, (label[h], label[j]), ((P[:3, 3], P[:3, 2]), line[j]), abs(b),
                           reach, tol)
                 insert(h, j, P)

@@ -64,13 +64,19 @@ def _frame_inertials(tree: _Tree, nf: int, placements: dict[str, LinkPlacement],
     return mass, moment, inertia
 
 
+#: A moment of inertia this small relative to the largest is the round-off of turning the
+#: tensor (a point mass's, or a rod's about its axis).
+_ROUND_OFF = 1e-15
+
+
 def _inertia_values(J: np.ndarray, m: float, tol: float) -> list[float]:
     """XX … ZZ of a frame: zero below ``m tol²`` (the mass at a distance tol: round-off of
-    the frame's placement), products zero below ``tol`` times the moments."""
+    the frame's placement), products zero below ``tol`` times the moments, moments below
+    :data:`_ROUND_OFF` times the largest."""
     scale = max(abs(J[0, 0]), abs(J[1, 1]), abs(J[2, 2]))
     scale = 0.0 if scale <= m * tol * tol else scale
-    return [_zero(J[row, col], scale == 0 or (row != col and abs(J[row, col]) <= tol * scale),
-                  key) for key, row, col in _INERTIA_KEYS]
+    return [_zero(J[row, col], scale == 0 or abs(J[row, col]) <= (
+        tol if row != col else _ROUND_OFF) * scale, key) for key, row, col in _INERTIA_KEYS]
 
 
 def _moment_values(ms: np.ndarray, m: float, tol: float) -> list[float]:

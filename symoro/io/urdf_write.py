@@ -65,7 +65,8 @@ def _world_placement(robot: Robot) -> np.ndarray:
     Z = np.array([_number(v, "Z") for v in robot.Z]).reshape(4, 4)
     G = Z[:3, :3] @ np.array([_number(g, "G") for g in robot.G])
     norm = float(np.linalg.norm(G))
-    if norm == 0 or np.allclose(G / norm, -_E3, atol=1e-12):
+    # within 1e-9 rad: G is snapped within tol of Z's axes when read, so no turn is due
+    if norm == 0 or np.allclose(G / norm, -_E3, atol=1e-9):
         return Z
     B = np.eye(4)
     B[:3, :3] = _frame_with_z(-G / norm, _E1)
