@@ -10,7 +10,7 @@ LAB_ARGS ?=
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[notebook,test,robots,docs,course]"
+	$(BIN)/python -m pip install --quiet -e ".[notebook,test,robots,docs,course,mjcf-test]"
 	touch $(STAMP)
 
 # The student install: only what the notebooks need (the notebook extra), no test tools.

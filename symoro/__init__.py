@@ -44,6 +44,7 @@ from symoro.identification import (
                              numeric_base_parameters,
 )
 from symoro.io.expr import ExpressionError, parse_expression
+from symoro.io.mjcf import load_mjcf, read_mjcf
 from symoro.io.par import ParError, load_par, save_par
 from symoro.io.urdf import UrdfError
 from symoro.io.urdf_mdh import UrdfMapping, load_urdf, read_urdf, save_urdf
@@ -66,7 +67,7 @@ from symoro.robot import Frame, Joint, Link, Robot, RobotError, RobotWarning, St
 __all__ = [
     "Robot", "Frame", "Link", "Joint", "Structure", "RobotError", "RobotWarning",
     "load_par", "save_par", "ParError", "parse_expression", "ExpressionError", "robots",
-    "load_urdf", "read_urdf", "save_urdf", "UrdfMapping", "UrdfError",
+    "load_urdf", "read_urdf", "save_urdf", "UrdfMapping", "UrdfError", "load_mjcf", "read_mjcf",
     "notebook",
     "Model", "OpCount", "count_ops", "Budget", "BudgetError",
     "transform", "dgm", "fast_dgm",

@@ -51,7 +51,8 @@ __all__ = ["WORLD", "Op", "elementary_ops", "inverse_ops", "tree_steps", "step_o
            "path_steps", "RunningProduct", "orientations", "points", "FrameGeometry", "rotate",
            "cross", "skew",
            "transport", "axis_rotation", "elementary_matrix", "frame_matrix",
-           "inverse_transform", "product", "mdh_matrix", "numeric_transform", "frame_tag"]
+           "inverse_transform", "product", "mdh_matrix", "numeric_transform", "frame_tag",
+           "quaternion_rotation"]
 
 #: Frame -1 is the world frame: ``-1T0 = Z`` (guide §2.2.4).
 WORLD = -1
@@ -497,3 +498,23 @@ def numeric_transform(ops: Sequence[tuple[str, float]]) -> np.ndarray:
             raise ValueError(kind)
         T = T @ E
     return T
+
+
+def quaternion_rotation(w: float, x: float, y: float, z: float) -> np.ndarray:
+    """The rotation of the quaternion ``w + x i + y j + z k``, normalised first.
+
+    MuJoCo stores quaternions ``(w, x, y, z)``, Pinocchio ``(x, y, z, w)``: their readers
+    pass the components by name.
+
+    >>> quaternion_rotation(np.cos(np.pi / 4), 0.0, 0.0, np.sin(np.pi / 4)).round(12)
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    norm = float(np.sqrt(w * w + x * x + y * y + z * z))
+    if not np.isfinite(norm) or norm < 1e-9:
+        raise ValueError(f"quaternion {(w, x, y, z)}: not a rotation (norm {norm:.3g})")
+    w, x, y, z = w / norm, x / norm, y / norm, z / norm
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])

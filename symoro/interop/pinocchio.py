@@ -27,14 +27,13 @@ Examples
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 import sympy
 
-from symoro.core.frames import mdh_matrix
+from symoro.core.frames import mdh_matrix, quaternion_rotation
 from symoro.core.parallel_axis import inertia_about_com
 from symoro.io.urdf_mdh import save_urdf
 from symoro.robot import MOMENT_FIELDS, TRANSFORM_FIELDS, Robot
@@ -256,13 +255,7 @@ def quaternion_matrix(quaternion: Sequence[float] | np.ndarray) -> np.ndarray:
            [ 0.,  0.,  1.]])
     """
     x, y, z, w = (float(c) for c in quaternion)
-    norm = math.sqrt(x * x + y * y + z * z + w * w)
-    if not math.isfinite(norm) or norm < 1e-9:
-        raise ValueError(f"quaternion {tuple(quaternion)}: not a rotation (norm {norm:.3g})")
-    x, y, z, w = x / norm, y / norm, z / norm, w / norm
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    return quaternion_rotation(w, x, y, z)
 
 
 def free_flyer_values(robot: Robot, q: Sequence[float], v: Sequence[float],

@@ -19,6 +19,8 @@ Examples
 
 from __future__ import annotations
 
+from typing import Sequence
+
 import numpy as np
 import sympy
 
@@ -113,7 +115,12 @@ def _dynamics(tree: _Tree, nf: int, placements: dict[str, LinkPlacement], tol: f
     return columns
 
 
-def _gravity(W0: np.ndarray, g: float, tol: float, numbers: _Numbers) -> list[sympy.Expr]:
-    G = W0[:3, :3].T @ np.array([0.0, 0.0, -g])
-    return [numbers.named("G", k, _snap_length(v, tol * max(g, 1.0), f"G{k}"))
+def _gravity(W0: np.ndarray, g: float | Sequence[float], tol: float, numbers: _Numbers
+             ) -> list[sympy.Expr]:
+    """Gravity in frame 0: ``g`` is its magnitude along −z of the world, or its vector."""
+    world = (np.array([0.0, 0.0, -float(g)]) if isinstance(g, (int, float))
+             else np.asarray(g, dtype=float))
+    G = W0[:3, :3].T @ world
+    scale = max(float(np.linalg.norm(world)), 1.0)
+    return [numbers.named("G", k, _snap_length(v, tol * scale, f"G{k}"))
             for k, v in enumerate(G, start=1)]

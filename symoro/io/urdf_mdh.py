@@ -84,7 +84,7 @@ from typing import Any, Mapping, Sequence
 
 import sympy
 
-from symoro.io.urdf import parse_urdf
+from symoro.io.urdf import UrdfDocument, parse_urdf
 from symoro.io.urdf_frames import (
     _axis_lines,
     _check_right_angles,
@@ -124,16 +124,19 @@ __all__ = ["FLOATING_BASE", "UrdfMapping", "UrdfWarning", "LinkPlacement", "Join
            "FIXED_FRAME_TOL", "MAX_URDF_FRAMES"]
 
 
-def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
+def read_urdf(source: str | os.PathLike[str] | bytes | UrdfDocument, *,
+              symbolic: bool = False,
               tol: float = 1e-9, lock: Mapping[str, float] | None = None,
               merge_fixed: bool = False, mimic: str = "refuse",
-              gravity: float = STANDARD_GRAVITY, floating: bool = False) -> UrdfMapping:
+              gravity: float | Sequence[float] = STANDARD_GRAVITY,
+              floating: bool = False) -> UrdfMapping:
     """Read a URDF as an MDH robot, with the map between the URDF and the frames.
 
     Parameters
     ----------
-    source : str, path or bytes
-        A file path, or the URDF text itself (a string starting with ``<``).
+    source : str, path, bytes or UrdfDocument
+        A file path, or the URDF text itself (a string starting with ``<``), or a document
+        already read (:func:`~symoro.io.urdf.parse_urdf`, :func:`~symoro.io.mjcf.mjcf_document`).
     symbolic : bool
         Name the constants (``D3``, ``RL4``, ``XX2``…; numbers in ``values``).
     tol : float
@@ -148,8 +151,9 @@ def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
     mimic : {"refuse", "independent"}
         A mimic joint (bound to another) is refused, or, with ``"independent"``, taken as
         a joint of its own (as Pinocchio's URDF loader does by default).
-    gravity : float
-        Magnitude of gravity, along −z of the URDF's world (a fixed base only).
+    gravity : float or 3 floats
+        Magnitude of gravity, along −z of the URDF's world, or its vector in the world (a
+        fixed base only).
     floating : bool
         A floating base (a legged robot, a humanoid, a satellite): link 0 is the root link
         with every link welded to it, its inertia summed there; frame 0 is the root link's
@@ -180,7 +184,7 @@ def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
     >>> mapping.joints, mapping.locked, mapping.robot.frame(2).sigma    # the elbow: a fixed frame
     ({'shoulder': 1}, {'elbow': 0.5}, 2)
     """
-    document = parse_urdf(source)
+    document = source if isinstance(source, UrdfDocument) else parse_urdf(source)
     if mimic not in ("refuse", "independent"):
         raise ValueError(f"mimic: expected 'refuse' or 'independent', got {mimic!r}")
     tree = _build_tree(document, dict(lock or {}), mimic)
@@ -221,7 +225,8 @@ def read_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
 def load_urdf(source: str | os.PathLike[str] | bytes, *, symbolic: bool = False,
               tol: float = 1e-9, lock: Mapping[str, float] | None = None,
               merge_fixed: bool = False, mimic: str = "refuse",
-              gravity: float = STANDARD_GRAVITY, floating: bool = False) -> Robot:
+              gravity: float | Sequence[float] = STANDARD_GRAVITY,
+              floating: bool = False) -> Robot:
     """Read a URDF as an MDH robot (:func:`read_urdf` says how; this returns the robot).
 
     With ``symbolic=True`` the constants are named (``D3``, ``XX2``…): their numbers are

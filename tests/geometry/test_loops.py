@@ -78,11 +78,13 @@ def test_akr3000_two_loops_in_closed_form():
         with np.errstate(invalid="ignore"):
             out = model.compile()(**_inputs(model, values))
         solved = dict(values, **out)
-        ok = np.all([np.isfinite(v) for v in out.values()], axis=0)  # modes that exist
+        # modes that exist (constant outputs, zeros, are scalars: broadcast)
+        ok = np.all([np.broadcast_to(np.isfinite(v), (40,)) for v in out.values()], axis=0)
         T = constraints(**{k: solved[k] for k in _names(loop_constraints(robot))})
         for name, value in T.items():
             expected = 1.0 if name[-2] == name[-1] else 0.0
-            assert np.all(np.abs(np.asarray(value)[ok] - expected) < 1e-12), name
+            value = np.broadcast_to(np.asarray(value), (40,))
+            assert np.all(np.abs(value[ok] - expected) < 1e-12), name
         closed += int(ok.sum())
     assert closed > 40
 
