@@ -106,14 +106,14 @@ def models_table() -> list[dict]:
     for name, path, floating in MODELS:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            load, mapping = _cpu(lambda: sm.read_urdf(share / path, mimic="independent",
-                                                      floating=floating))
+            load, mapping = _cpu(lambda p=path, f=floating: sm.read_urdf(
+                share / p, mimic="independent", floating=f))
         robot = mapping.numeric_robot
-        generate, model = _cpu(lambda: sm.idm(robot))
+        generate, model = _cpu(lambda r=robot: sm.idm(r))
         far = max(abs(float(v.subs({f.q: 0}) if f.q is not None else v))
                   for f in robot.frames for v in (f.b, f.d, f.r))
         try:
-            build, _ = _cpu(lambda: model.compile(backend="c"))
+            build, _ = _cpu(lambda m=model: m.compile(backend="c"))
         except Exception as error:  # no compiler: the column says so
             build = float("nan")
             print(f"  ({name}: no C: {error})")
