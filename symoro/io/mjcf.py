@@ -137,6 +137,43 @@ class _Compiled:
                           UrdfWarning, stacklevel=4)
 
 
+    def free_bodies(self) -> list[int]:
+        """The bodies with a free joint, the robot first: the one carrying the most bodies
+        (others, a ball to play with, are scenery, left out with a warning)."""
+        model = self.model
+        free = [int(model.jnt_bodyid[j]) for j in range(model.njnt)
+                if int(model.jnt_type[j]) == _FREE]
+        free.sort(key=lambda body: -int(np.sum(model.body_rootid == body)))
+        for other in free[1:]:
+            warnings.warn(f"{self.file}: body '{self.body_name[other]}' floats on its own: "
+                          "not part of the robot, left out", UrdfWarning, stacklevel=3)
+        return free
+
+    def left_out(self, body: int, root: int, floats: bool, free: list[int]) -> bool:
+        """The root itself, a free body of its own and what it carries, and with a floating
+        base the scenery on the world (the floor, obstacles)."""
+        model = self.model
+        if body == root or int(model.body_rootid[body]) in free[1:]:
+            return True
+        if floats and int(model.body_parentid[body]) == 0:
+            if int(model.body_jntnum[body]):
+                raise self.error("a second body moving on the world besides the floating "
+                                 "base", f'<body name="{self.body_name[body]}">')
+            return True
+        return False
+
+    def placement(self, body: int, welded: bool) -> np.ndarray:
+        """A body's frame in its parent's at q = 0; a free body welded where its free joint
+        first puts it."""
+        model = self.model
+        if welded:
+            start = int(model.jnt_qposadr[int(model.body_jntadr[body])])
+            pose = np.array(model.qpos0[start:start + 7], dtype=float)
+            return _placement(pose[:3], _rotation(pose[3:]))
+        return _placement(np.array(model.body_pos[body], dtype=float),
+                          _rotation(np.array(model.body_quat[body], dtype=float)))
+
+
 def _inertial(model: Any, body: int) -> UrdfInertial | None:
     mass = float(model.body_mass[body])
     if mass <= 0 and not np.any(model.body_inertia[body]):
@@ -147,8 +184,8 @@ def _inertial(model: Any, body: int) -> UrdfInertial | None:
                         inertia=np.diag(np.array(model.body_inertia[body], dtype=float)))
 
 
-def _body_joints(compiled: _Compiled, body: int, parent: str, placement: np.ndarray,
-                 floating_root: bool) -> tuple[list[UrdfLink], list[UrdfJoint]]:
+def _body_joints(compiled: _Compiled, body: int, parent: str, placement: np.ndarray
+                 ) -> tuple[list[UrdfLink], list[UrdfJoint]]:
     """The links and joints of one body: its joints in a chain of massless links from
     ``parent`` (placed by ``placement``), then the body's own link."""
     model = compiled.model
@@ -179,12 +216,23 @@ def _body_joints(compiled: _Compiled, body: int, parent: str, placement: np.ndar
             armature=float(model.dof_armature[dof])))
         links.append(UrdfLink(link))
         origin, previous, at = np.eye(4), link, position
-    if floating_root:
-        return [UrdfLink(name, inertial=_inertial(model, body))], []
     links.append(UrdfLink(name, inertial=_inertial(model, body)))
     joints.append(UrdfJoint(name=f"{name}/weld", type="fixed", parent=previous, child=name,
                             origin=origin @ _placement(-at), axis=np.array([1.0, 0.0, 0.0])))
     return links, joints
+
+
+def _compile(source: str | os.PathLike[str] | bytes, data: bytes, file: str,
+             directory: str | None) -> Any:
+    """MuJoCo's compiled model, after the safe reader (no document type, no entity)."""
+    mujoco = _mujoco()
+    _parse_xml(data, file)
+    try:
+        if directory is not None:
+            return mujoco.MjModel.from_xml_path(str(Path(str(source)).resolve()))
+        return mujoco.MjModel.from_xml_string(data.decode("utf-8"))
+    except ValueError as error:
+        raise UrdfError(f"MuJoCo does not compile it: {error}", file=file) from None
 
 
 def mjcf_document(source: str | os.PathLike[str] | bytes, *,
@@ -206,26 +254,11 @@ def mjcf_document(source: str | os.PathLike[str] | bytes, *,
         Naming the element: what MuJoCo refuses, unsafe XML, ball joints, free joints in
         the tree, equality constraints.
     """
-    mujoco = _mujoco()
     data, file, directory = _source(source)
-    _parse_xml(data, file)  # the safe reader first: no document type, no entity, bounded
-    try:
-        if directory is not None:
-            model = mujoco.MjModel.from_xml_path(str(Path(str(source)).resolve()))
-        else:
-            model = mujoco.MjModel.from_xml_string(data.decode("utf-8"))
-    except ValueError as error:
-        raise UrdfError(f"MuJoCo does not compile it: {error}", file=file) from None
-    compiled = _Compiled(model, file)
+    compiled = _Compiled(_compile(source, data, file, directory), file)
     compiled.check()
-    free = [int(model.jnt_bodyid[j]) for j in range(model.njnt)
-            if int(model.jnt_type[j]) == _FREE]
-    # the robot is the free body carrying the most bodies; other free bodies (a ball to
-    # play with) are scenery
-    free.sort(key=lambda body: -int(np.sum(model.body_rootid == body)))
-    for other in free[1:]:
-        warnings.warn(f"{file}: body '{compiled.body_name[other]}' floats on its own: not "
-                      "part of the robot, left out", UrdfWarning, stacklevel=2)
+    model = compiled.model
+    free = compiled.free_bodies()
     floats = bool(free) if floating is None else floating
     if floats and not free:
         raise compiled.error("floating=True, but no body is attached to the world by a free "
@@ -235,26 +268,14 @@ def mjcf_document(source: str | os.PathLike[str] | bytes, *,
     links = {name: UrdfLink(name, inertial=_inertial(model, root) if floats else None)}
     joints: dict[str, UrdfJoint] = {}
     for body in range(1, model.nbody):
-        if body == root:
+        if compiled.left_out(body, root, floats, free):
             continue
-        parent = int(model.body_parentid[body])
-        if int(model.body_rootid[body]) in free[1:]:
-            continue  # a free body of its own, and what it carries
-        if floats and parent == 0:  # scenery: the floor, obstacles
-            if int(model.body_jntnum[body]):
-                raise compiled.error("a second body moving on the world besides the floating "
-                                     "base", f'<body name="{compiled.body_name[body]}">')
-            continue
-        placement = _placement(np.array(model.body_pos[body], dtype=float),
-                               _rotation(np.array(model.body_quat[body], dtype=float)))
-        if not floats and body in free:  # welded where its free joint puts it at first
-            start = int(model.jnt_qposadr[int(model.body_jntadr[body])])
-            pose = np.array(model.qpos0[start:start + 7], dtype=float)
-            placement = _placement(pose[:3], _rotation(pose[3:]))
-        new_links, new_joints = _body_joints(compiled, body, compiled.body_name[parent],
-                                             placement, False)
+        new_links, new_joints = _body_joints(
+            compiled, body, compiled.body_name[int(model.body_parentid[body])],
+            compiled.placement(body, welded=not floats and body in free))
         links.update((link.name, link) for link in new_links)
         joints.update((joint.name, joint) for joint in new_joints)
+    mujoco = _mujoco()
     off = int(model.opt.disableflags) & int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
     gravity = np.zeros(3) if off else np.array(model.opt.gravity, dtype=float)
     title = bytes(model.names).split(b"\0", 1)[0].decode("utf-8", "replace")

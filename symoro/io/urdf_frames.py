@@ -216,6 +216,104 @@ def _warn_far(tree: _Tree, names: tuple[str, str],
         UrdfWarning, stacklevel=5)
 
 
+class _Placer:
+    """Lays the frames of the moving joints one by one from the base (``_place_frames``).
+
+    Nodes 1..n are the moving joints (``tree.moving[j - 1]``); fixed frames put between two
+    almost parallel axes are n+1, n+2, … and go into ``order`` just before their child.
+    """
+
+    def __init__(self, tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: float,
+                 floating: bool) -> None:
+        n = len(tree.moving)
+        self.tree, self.tol, self.floating = tree, tol, floating
+        self.reach = REACH_FACTOR * _size(tree, lines)
+        self.ant = {j: tree.ant[j - 1] for j in range(1, n + 1)}
+        self.line = {j: lines[j - 1] for j in range(1, n + 1)}
+        self.sigma = {j: 1 if tree.moving[j - 1].type == "prismatic" else 0
+                      for j in range(1, n + 1)}
+        self.label = {j: f"joint '{tree.moving[j - 1].name}'" for j in range(1, n + 1)}
+        self.label[0] = f"the base '{tree.root}'"
+        self.children: dict[int, list[int]] = {j: [] for j in range(0, n + 1)}
+        for j in range(1, n + 1):
+            self.children[self.ant[j]].append(j)
+        self.order = list(range(1, n + 1))  # depth first already
+        self.W = {0: np.eye(4)}
+        self.params: dict[int, tuple[float, ...]] = {}
+
+    def insert(self, h: int, k: int, P: np.ndarray) -> int:
+        """A fixed frame between h and its child k, its axis through P's origin."""
+        f = max(self.label) + 1
+        self.ant[f], self.line[f], self.sigma[f] = h, _towards(P, self.line[k]), 2
+        self.label[f] = f"the fixed frame before {self.label[k]}"
+        self.children[h][self.children[h].index(k)] = f
+        self.children[f], self.ant[k] = [k], f
+        self.order.insert(self.order.index(k), f)
+        return f
+
+    def far(self, distance: float, direction: np.ndarray) -> bool:
+        return abs(distance) > self.reach or _ill_conditioned(direction, self.tol)
+
+    def own(self, j: int, N: np.ndarray) -> tuple[float, float]:
+        """θj, rj towards j's first child (a fixed frame first if that child is too far)."""
+        if not self.children[j]:
+            return _own_parameters(None, self.tol)
+        k = self.children[j][0]
+        successor = _in_frame(N, self.line[k])
+        theta, r = _own_parameters(successor, self.tol)
+        if self.far(r, successor[1]):
+            _warn_far(self.tree, (self.label[j], self.label[k]), (self.line[j], self.line[k]),
+                      abs(r), self.reach, self.tol)
+            f = self.insert(j, k, N)
+            theta, r = _own_parameters(_in_frame(N, self.line[f]), self.tol)
+        return theta, r
+
+    def first_frame(self) -> None:
+        """Frame 1 of a fixed base: on its axis through the URDF joint origin, x from the
+        world's x; frame 0 is frame 1 at q1 = 0."""
+        N = np.eye(4)
+        N[:3, :3] = _frame_with_z(self.line[1][1], _E1)
+        N[:3, 3] = self.line[1][0]
+        self.W[0] = self.W[1] = N @ mdh_matrix(0, 0, 0, 0, *self.own(1, N))
+        self.params[1] = (0.0,) * 6
+
+    def frame(self, j: int) -> bool:
+        """Place node j; False when a fixed frame was put before it (placed first)."""
+        h = self.ant[j]
+        P = self.W[h]
+        relative = _in_frame(P, self.line[j])
+        gamma, b, alpha, d = _normal_parameters(*relative, self.tol)
+        first = self.children[h][0] == j and (h or not self.floating)
+        if not first and self.sigma[j] != 2 and self.far(b, relative[1]):
+            _warn_far(self.tree, (self.label[h], self.label[j]), ((P[:3, 3], P[:3, 2]),
+                      self.line[j]), abs(b), self.reach, self.tol)
+            self.insert(h, j, P)
+            return False
+        N = P @ mdh_matrix(gamma, b, alpha, d, 0, 0)
+        theta, r = self.own(j, N)
+        self.W[j] = N @ mdh_matrix(0, 0, 0, 0, theta, r)
+        self.params[j] = (gamma, b, alpha, d, theta, r)
+        return True
+
+    def run(self) -> _Placed:
+        i = 0
+        while i < len(self.order):
+            j = self.order[i]
+            with place(self.label[j] if self.sigma[j] == 2 else f"the frame of {self.label[j]}"):
+                if j == 1 and not self.floating:
+                    self.first_frame()
+                elif not self.frame(j):
+                    continue  # the fixed frame put before j, now order[i], goes first
+            i += 1
+        number = {node: k for k, node in enumerate(self.order, start=1)}
+        number[0] = 0
+        n = len(self.tree.moving)
+        return _Placed(W=[self.W[0]] + [self.W[node] for node in self.order],
+                       frames=[(number[self.ant[node]], self.sigma[node], self.params[node])
+                               for node in self.order],
+                       frame_of={j: number[j] for j in range(0, n + 1)})
+
+
 def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: float,
                   floating: bool = False) -> _Placed:
     """The frames of the moving joints, placed frame by frame from the base (guide §1.4).
@@ -223,80 +321,12 @@ def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: 
     A fixed base puts frame 0 at frame 1 for q1 = 0 (frame 1's constants vanish); a
     floating base keeps frame 0 at the root link's frame, where the base twist is given,
     and places frame 1 in it like any other frame.  Where two axes are almost parallel and
-    their common normal lies beyond :data:`REACH_FACTOR` times the robot's size, a fixed
-    frame is put between them whose axis cuts both near the links (:func:`_towards`): the
-    constants stay of the robot's size and the placements exact.
+    their common normal lies beyond :data:`REACH_FACTOR` times the robot's size (or its
+    place is ill-conditioned, :data:`ILL_CONDITIONED`), a fixed frame is put between them
+    whose axis cuts both near the links (:func:`_towards`): the constants stay of the
+    robot's size and the placements exact.
     """
-    n = len(tree.moving)
-    reach = REACH_FACTOR * _size(tree, lines)
-    # nodes 1..n are the moving joints; fixed frames put between axes are n+1, n+2, ...
-    ant = {j: tree.ant[j - 1] for j in range(1, n + 1)}
-    line = {j: lines[j - 1] for j in range(1, n + 1)}
-    sigma = {j: 1 if tree.moving[j - 1].type == "prismatic" else 0 for j in range(1, n + 1)}
-    label = {j: f"joint '{tree.moving[j - 1].name}'" for j in range(1, n + 1)}
-    label[0] = f"the base '{tree.root}'"
-    children: dict[int, list[int]] = {j: [] for j in range(0, n + 1)}
-    for j in range(1, n + 1):
-        children[ant[j]].append(j)
-    order = list(range(1, n + 1))  # depth first already; inserted frames go before a child
-    W = {0: np.eye(4)}
-    params: dict[int, tuple[float, ...]] = {}
-
-    def insert(h: int, k: int, P: np.ndarray) -> int:
-        """A fixed frame between h and its child k, its axis through P's origin."""
-        f = max(label) + 1
-        ant[f], line[f], sigma[f] = h, _towards(P, line[k]), 2
-        label[f] = f"the fixed frame before {label[k]}"
-        children[h][children[h].index(k)] = f
-        children[f], ant[k] = [k], f
-        order.insert(order.index(k), f)
-        return f
-
-    def own(j: int, N: np.ndarray) -> tuple[float, float]:
-        if not children[j]:
-            return _own_parameters(None, tol)
-        k = children[j][0]
-        successor = _in_frame(N, line[k])
-        theta, r = _own_parameters(successor, tol)
-        if abs(r) > reach or _ill_conditioned(successor[1], tol):
-            _warn_far(tree, (label[j], label[k]), (line[j], line[k]), abs(r), reach, tol)
-            f = insert(j, k, N)
-            theta, r = _own_parameters(_in_frame(N, line[f]), tol)
-        return theta, r
-
-    i = 0
-    while i < len(order):
-        j = order[i]
-        h = ant[j]
-        with place(label[j] if sigma[j] == 2 else f"the frame of {label[j]}"):
-            if j == 1 and not floating:  # on its axis through the URDF joint origin
-                N = np.eye(4)
-                N[:3, :3] = _frame_with_z(line[1][1], _E1)
-                N[:3, 3] = line[1][0]
-                W[0] = W[1] = N @ mdh_matrix(0, 0, 0, 0, *own(1, N))
-                params[1] = (0.0,) * 6
-                i += 1
-                continue
-            P = W[h]
-            relative = _in_frame(P, line[j])
-            gamma, b, alpha, d = _normal_parameters(*relative, tol)
-            first = children[h][0] == j and (h or not floating)
-            if not first and sigma[j] != 2 and (abs(b) > reach
-                                                 or _ill_conditioned(relative[1], tol)):
-                _warn_far(tree, (label[h], label[j]), ((P[:3, 3], P[:3, 2]), line[j]), abs(b),
-                          reach, tol)
-                insert(h, j, P)
-                continue  # the inserted frame, now order[i], is placed first
-            N = P @ mdh_matrix(gamma, b, alpha, d, 0, 0)
-            theta, r = own(j, N)
-        W[j] = N @ mdh_matrix(0, 0, 0, 0, theta, r)
-        params[j] = (gamma, b, alpha, d, theta, r)
-        i += 1
-    number = {node: k for k, node in enumerate(order, start=1)}
-    number[0] = 0
-    return _Placed(W=[W[0]] + [W[node] for node in order],
-                   frames=[(number[ant[node]], sigma[node], params[node]) for node in order],
-                   frame_of={j: number[j] for j in range(0, n + 1)})
+    return _Placer(tree, lines, tol, floating).run()
 
 
 def _link_placements(tree: _Tree, placed: _Placed, merge_fixed: bool, tol: float

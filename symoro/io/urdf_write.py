@@ -103,19 +103,19 @@ def _joint_limit(kind: str, given: JointLimit | None) -> tuple[str, UrdfLimit | 
     requires both effort and velocity in a ``<limit>``: a missing one is written 0
     (missing bounds are urdfdom's 0 too).
     """
-    known = given is not None and any(
-        value is not None for value in (given.lower, given.upper, given.effort, given.velocity))
-    if kind == "revolute" and (not known or given is None or given.lower is None
-                               or given.upper is None):
+    limit = given or JointLimit("")
+    if kind == "revolute" and (limit.lower is None or limit.upper is None):
         kind = "continuous"
-    if kind == "fixed" or (kind == "continuous" and (
-            not known or given is None or (given.effort is None and given.velocity is None))):
+    if kind == "fixed" or (kind == "continuous" and limit.effort is None
+                           and limit.velocity is None):
         return kind, None
-    lower = given.lower if given is not None and kind != "continuous" else None
-    upper = given.upper if given is not None and kind != "continuous" else None
-    effort = given.effort if given is not None and given.effort is not None else 0.0
-    velocity = given.velocity if given is not None and given.velocity is not None else 0.0
-    return kind, UrdfLimit(lower, upper, effort, velocity)
+    position = kind != "continuous"
+    return kind, UrdfLimit(limit.lower if position else None, limit.upper if position else None,
+                           _known(limit.effort), _known(limit.velocity))
+
+
+def _known(value: float | None) -> float:
+    return 0.0 if value is None else value
 
 
 def _constants_at_zero(robot: Robot, j: int) -> list[float]:
@@ -139,6 +139,23 @@ def _frame_joint(robot: Robot, j: int, parent: str, child: str, name: str,
         armature=_number(link.IA, f"IA, link {j}"))
 
 
+def _base(robot: Robot, names: Mapping[int, str]
+          ) -> tuple[dict[str, UrdfLink], dict[str, UrdfJoint]]:
+    """The base link (with its inertia if it floats: URDF tools add the free joint), and a
+    world link placing it by Z when it is fixed and Z is not the identity."""
+    joints: dict[str, UrdfJoint] = {}
+    if robot.is_floating:
+        return {names[0]: UrdfLink(names[0], inertial=_link_inertial(robot, 0))}, joints
+    links = {names[0]: UrdfLink(names[0])}
+    world = _world_placement(robot)
+    if not np.array_equal(world, np.eye(4)):
+        root = "world" if "world" not in names.values() else "world_root"
+        links = {root: UrdfLink(root), **links}
+        joints[f"{names[0]}_placement"] = UrdfJoint(f"{names[0]}_placement", "fixed", root,
+                                                    names[0], world, _E3)
+    return links, joints
+
+
 def urdf_document(robot: Robot, values: Mapping[str, float] | None = None, *,
                   limits: Mapping[int, JointLimit] | None = None,
                   link_names: Mapping[int, str] | None = None,
@@ -160,18 +177,7 @@ def urdf_document(robot: Robot, values: Mapping[str, float] | None = None, *,
     link_names = dict(link_names or {})
     joint_names = dict(joint_names or {})
     names = {j: link_names.get(j, f"link{j}") for j in range(robot.nf + 1)}
-    joints: dict[str, UrdfJoint] = {}
-    if robot.is_floating:  # the root link is the base: URDF tools add the free joint
-        links = {names[0]: UrdfLink(names[0], inertial=_link_inertial(robot, 0))}
-        world = np.eye(4)
-    else:
-        links = {names[0]: UrdfLink(names[0])}
-        world = _world_placement(robot)
-    if not np.array_equal(world, np.eye(4)):
-        root = "world" if "world" not in names.values() else "world_root"
-        links = {root: UrdfLink(root), **links}
-        joints[f"{names[0]}_placement"] = UrdfJoint(f"{names[0]}_placement", "fixed", root,
-                                                    names[0], world, _E3)
+    links, joints = _base(robot, names)
     # fixed frames between two joints (read_urdf puts them between almost parallel axes)
     # are no links of their own: their placement goes into the next joints' origins
     folded: dict[int, tuple[int, np.ndarray]] = {}
@@ -180,17 +186,14 @@ def urdf_document(robot: Robot, values: Mapping[str, float] | None = None, *,
         j = frame.j
         origin = mdh_matrix(*_constants_at_zero(robot, j))  # first: the same first error
         inertial = _link_inertial(robot, j)
-        parent = frame.ant
-        if parent in folded:
-            parent, before = folded[parent]
-            origin = before @ origin
+        parent, before = folded.get(frame.ant, (frame.ant, np.eye(4)))
         if frame.sigma == 2 and j in parents and inertial is None and j not in link_names:
-            folded[j] = (parent, origin)
+            folded[j] = (parent, before @ origin)
             continue
         links[names[j]] = UrdfLink(names[j], inertial=inertial)
         name = joint_names.get(j, f"joint{j}")
-        joints[name] = _frame_joint(robot, j, names[parent], names[j], name, origin,
-                                    limits.get(j) if limits else None)
+        joints[name] = _frame_joint(robot, j, names[parent], names[j], name, before @ origin,
+                                    (limits or {}).get(j))
     return UrdfDocument(name=robot.name, links=links, joints=joints)
 
 

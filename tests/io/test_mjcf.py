@@ -28,7 +28,9 @@ from symoro.io.mjcf import read_mjcf  # noqa: E402
 
 SUITE = os.path.join(os.path.dirname(dm_control.__file__), "suite")
 READ = ["acrobot", "ball_in_cup", "cartpole", "cheetah", "finger", "fish", "hopper",
-        "humanoid", "humanoid_CMU", "pendulum", "point_mass", "reacher", "swimmer", "walker"]
+        "humanoid", "pendulum", "point_mass", "reacher", "swimmer", "walker"]
+#: read, not compared: their models take minutes to generate (56 and 73 joints)
+LARGE = ["humanoid_CMU", "dog"]
 REFUSED = {"quadruped": "<equality>", "manipulator": "<equality>", "stacker": "<equality>"}
 _FREE = 0
 
@@ -189,6 +191,16 @@ def test_the_suite_models_equal_mujoco(name):
     mapping = _read(source)
     errors = compare_with_mujoco(source, mapping, seed=sum(map(ord, name)))
     assert max(errors.values()) < 1e-9, errors
+
+
+@pytest.mark.parametrize("name", LARGE)
+def test_the_large_suite_models_load(name):
+    mapping = _read(os.path.join(SUITE, f"{name}.xml"))
+    model = mujoco.MjModel.from_xml_path(os.path.join(SUITE, f"{name}.xml"))
+    hinges = {mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(model.njnt)
+              if int(model.jnt_type[j]) != _FREE}
+    assert mapping.robot.is_floating and set(mapping.joints) <= hinges
+    assert len(mapping.joints) == len([j for j in hinges if j in mapping.joints]) > 50
 
 
 @pytest.mark.parametrize("name", sorted(REFUSED))

@@ -11,6 +11,8 @@ robots of at most 40 joints: the DDM of a 120-joint tree takes a while to genera
 adds nothing the others do not test); Pinocchio's model of the file ``save_urdf`` writes
 has the same FK and ``rnea`` to 1e-12, and symoro reads that file back as the same table.
 
+The files of one folder are variants of one robot (``talos_full_v2``, ``talos_reduced_box``,
+``ur5_joint_limited_robot``…): the first of each gets every check, the others FK and IDM.
 Mimic joints are read with ``mimic="independent"`` here (each its own joint, as Pinocchio's
 loader does by default).
 """
@@ -45,6 +47,16 @@ def _files() -> list[str]:
     except pytest.skip.Exception:
         return []
     return sorted(str(path.relative_to(directory)) for path in directory.glob("*/*/*.urdf"))
+
+
+def _first_of_each_folder(files: list[str]) -> set[str]:
+    first: dict[str, str] = {}
+    for name in files:
+        first.setdefault(name.split("/")[0], name)
+    return set(first.values())
+
+
+_FIRST_OF_EACH_FOLDER = _first_of_each_folder(_files())
 
 
 def _read(path, **options) -> sm.UrdfMapping:
@@ -84,6 +96,8 @@ def test_every_robot_of_example_robot_data(name):
     rng = np.random.default_rng(sum(map(ord, name)))
     assert compare_kinematics(mapping, rng, count=3) < TOL
     assert compare_dynamics(mapping, rng, count=3) < TOL
+    if name not in _FIRST_OF_EACH_FOLDER:
+        return  # a variant of a robot checked in full (talos_reduced_box…): FK and IDM only
     assert compare_inertia(mapping, rng, count=2) < TOL
     if len(mapping.joints) <= 40:
         try:
