@@ -227,12 +227,21 @@ def _compile(source: str | os.PathLike[str] | bytes, data: bytes, file: str,
     """MuJoCo's compiled model, after the safe reader (no document type, no entity)."""
     mujoco = _mujoco()
     _parse_xml(data, file)
+    said: list[str] = []
+    # MuJoCo's own warnings would go to MUJOCO_LOG.TXT in the working directory: they are
+    # the compiler's remarks on the file, so they become UrdfWarnings naming it
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(said.append)
     try:
         if directory is not None:
             return mujoco.MjModel.from_xml_path(str(Path(str(source)).resolve()))
         return mujoco.MjModel.from_xml_string(data.decode("utf-8"))
     except ValueError as error:
         raise UrdfError(f"MuJoCo does not compile it: {error}", file=file) from None
+    finally:
+        mujoco.set_mju_user_warning(previous)
+        for text in said:
+            warnings.warn(f"{file}: MuJoCo: {text}", UrdfWarning, stacklevel=4)
 
 
 def mjcf_document(source: str | os.PathLike[str] | bytes, *,

@@ -35,6 +35,13 @@ REFUSED = {"quadruped": "<equality>", "manipulator": "<equality>", "stacker": "<
 _FREE = 0
 
 
+@pytest.fixture(autouse=True)
+def _in_a_scratch_directory(tmp_path, monkeypatch):
+    """MuJoCo writes its compiler's warnings on the suite's files (the reference models
+    built here) to MUJOCO_LOG.TXT in the working directory: not the repository's."""
+    monkeypatch.chdir(tmp_path)
+
+
 def _read(source, **options) -> sm.UrdfMapping:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
