@@ -27,7 +27,7 @@ import sympy
 from symoro.core.parallel_axis import inertia_about_origin
 from symoro.io.urdf import UrdfInertial
 from symoro.io.urdf_mapping import LinkPlacement
-from symoro.io.urdf_numbers import _Numbers, _snap_length, _zero, place
+from symoro.io.urdf_numbers import _Numbers, _snap_length, _tidy, _zero, place
 from symoro.io.urdf_tree import _Tree
 from symoro.robot import DRIVE_FIELDS, DYNAMIC_FIELDS, INERTIA_FIELDS, MOMENT_FIELDS, WRENCH_FIELDS
 
@@ -105,11 +105,11 @@ def _dynamics(tree: _Tree, nf: int, placements: dict[str, LinkPlacement], tol: f
             columns[key].append(numbers.named(key, j, value))
         for key, value in zip(MOMENT_FIELDS, moments, strict=True):
             columns[key].append(numbers.named(key, j, value))
-        columns["M"].append(numbers.named("M", j, float(m)))
+        columns["M"].append(numbers.named("M", j, _tidy(m)))
         joint = joints.get(j)
         drive = (joint.armature, joint.friction, joint.damping) if joint else (0.0,) * 3
         for key, value in zip(DRIVE_FIELDS, drive, strict=True):  # IA, FS, FV
-            columns[key].append(numbers.named(key, j, float(value)))
+            columns[key].append(numbers.named(key, j, _tidy(value)))
         for key in WRENCH_FIELDS:
             columns[key].append(sympy.Integer(0))
     return columns

@@ -3,7 +3,8 @@
 A URDF gives floating-point lengths and angles; the customised models (guide §1.3 for the
 frames, §3.5.2 for the parameters) lose the terms they should only when zeros are exact
 zeros and right angles exact ``pi/2``.  Everything else keeps every bit of the float64 the
-file's numbers give (nothing is rounded to a number of digits); each value made exact is
+file's numbers give (nothing is rounded to a number of digits; the round-off of a few ulps
+that products of transforms leave is taken off); each value made exact is
 recorded, with what it was (:class:`~symoro.io.urdf_mapping.Snap`), while
 :func:`recording` is active.  ``symbolic=True`` names each non-zero number (``_Numbers``).
 Private helpers of :mod:`symoro.io.urdf_mdh` and its writer.
@@ -78,12 +79,27 @@ def _inverse(T: np.ndarray) -> np.ndarray:
     return np.linalg.inv(T)
 
 
+def _tidy(x: float) -> float:
+    """x, or the shortest decimal within 4 ulps of it: a length the file writes 0.39225
+    comes out of products of transforms as 0.39225000000000004, and goes back to what the
+    file wrote (a change of round-off size, not a rounding to some number of digits)."""
+    x = float(x)
+    if x == 0 or not math.isfinite(x):
+        return 0.0 if x == 0 else x
+    near = 4 * math.ulp(x)
+    for digits in range(1, 16):  # 16 or 17 digits: the file wrote the float itself, kept
+        shorter = float(f"{x:.{digits}g}")
+        if abs(shorter - x) <= near:
+            return shorter
+    return x
+
+
 def _zero(x: float, small: bool, what: str) -> float:
-    """0 when ``small`` (recorded), else x as it is (without a negative zero)."""
+    """0 when ``small`` (recorded), else x without its last-bit round-off (:func:`_tidy`)."""
     if small:
         _record(what, x, 0.0)
         return 0.0
-    return 0.0 if x == 0 else float(x)
+    return _tidy(x)
 
 
 def _snap_length(x: float, tol: float, what: str = "a length") -> float:
@@ -99,7 +115,7 @@ def _snap_angle(a: float, tol: float, what: str = "an angle") -> float:
         if abs(a) != abs(exact):  # ±π is the same angle
             _record(what, a, exact)
         return exact
-    return 0.0 if a == 0 else a
+    return _tidy(a)
 
 
 def _frame_with_z(z: np.ndarray, x_hint: np.ndarray) -> np.ndarray:
