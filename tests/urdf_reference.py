@@ -141,12 +141,16 @@ REAL_ROBOTS: dict[str, tuple[str, dict]] = {
 }
 
 
-@lru_cache(maxsize=None)
-def real_robot(name: str) -> sm.UrdfMapping:
-    path, options = REAL_ROBOTS[name]
+def _read_quietly(path: str, **options) -> sm.UrdfMapping:
     with warnings.catch_warnings():  # xarm7 and so100 write pi/2 as 1.5708: kept exact
         warnings.simplefilter("ignore", UrdfWarning)
         return sm.read_urdf(robots_directory() / path, **options)
+
+
+@lru_cache(maxsize=None)
+def real_robot(name: str) -> sm.UrdfMapping:
+    path, options = REAL_ROBOTS[name]
+    return _read_quietly(path, **options)
 
 
 def assert_same_robot(a: sm.Robot, b: sm.Robot, rtol: float = 1e-11) -> None:
@@ -301,9 +305,7 @@ FLOATING_ROBOTS: dict[str, tuple[str, dict]] = {
 @lru_cache(maxsize=None)
 def floating_robot(name: str) -> sm.UrdfMapping:
     path, options = FLOATING_ROBOTS[name]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UrdfWarning)
-        return sm.read_urdf(robots_directory() / path, floating=True, **options)
+    return _read_quietly(path, floating=True, **options)
 
 
 def _random_quaternion(rng: np.random.Generator) -> np.ndarray:

@@ -44,7 +44,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from symoro.core.frames import numeric_transform, quaternion_rotation
+from symoro.core.frames import quaternion_rotation
 from symoro.io.urdf import (
     UrdfDocument,
     UrdfError,
@@ -58,7 +58,7 @@ from symoro.io.urdf import (
 )
 from symoro.io.urdf_mapping import UrdfMapping
 from symoro.io.urdf_mdh import read_urdf
-from symoro.io.urdf_numbers import _E1, _frame_with_z
+from symoro.io.urdf_tree import _axis_motion
 from symoro.robot import Robot
 
 __all__ = ["mjcf_document", "read_mjcf", "load_mjcf"]
@@ -85,16 +85,6 @@ def _placement(position: np.ndarray, rotation: np.ndarray | None = None) -> np.n
     if rotation is not None:
         T[:3, :3] = rotation
     return T
-
-
-def _motion(kind: int, axis: np.ndarray, value: float) -> np.ndarray:
-    """The motion of a hinge or slide by ``value`` (its ``ref`` undone at q = 0)."""
-    if value == 0:
-        return np.eye(4)
-    B = _placement(np.zeros(3), _frame_with_z(axis, _E1))  # z along the axis
-    motion: np.ndarray = B @ numeric_transform([("Rz" if kind == _HINGE else "Tz", value)]) \
-        @ B.T
-    return motion
 
 
 class _Compiled:
@@ -207,7 +197,9 @@ def _body_joints(compiled: _Compiled, body: int, parent: str, placement: np.ndar
             lower, upper = (float(v) for v in model.jnt_range[j])
             limit = UrdfLimit(lower=lower, upper=upper)
         link = f"{name}/{compiled.joint_name[j]}"
-        joint_origin = origin @ _placement(position - at) @ _motion(kind, axis, -ref)
+        # the joint's ref undone at q = 0: MuJoCo moves by q − ref from the model's pose
+        joint_origin = origin @ _placement(position - at) @ _axis_motion(kind == _SLIDE, axis,
+                                                                         -ref)
         joints.append(UrdfJoint(
             name=compiled.joint_name[j], type="revolute" if kind == _HINGE and limit
             else "continuous" if kind == _HINGE else "prismatic", parent=previous,

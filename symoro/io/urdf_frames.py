@@ -175,6 +175,7 @@ class _Placed:
     W: list[np.ndarray]
     frames: list[tuple[int, int, tuple[float, ...]]]
     frame_of: dict[int, int]
+    reach: float  # REACH_FACTOR times the robot's size: no frame farther
 
 
 def _size(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]]) -> float:
@@ -311,7 +312,7 @@ class _Placer:
         return _Placed(W=[self.W[0]] + [self.W[node] for node in self.order],
                        frames=[(number[self.ant[node]], self.sigma[node], self.params[node])
                                for node in self.order],
-                       frame_of={j: number[j] for j in range(0, n + 1)})
+                       frame_of={j: number[j] for j in range(0, n + 1)}, reach=self.reach)
 
 
 def _place_frames(tree: _Tree, lines: list[tuple[np.ndarray, np.ndarray]], tol: float,
@@ -338,7 +339,6 @@ def _link_placements(tree: _Tree, placed: _Placed, merge_fixed: bool, tol: float
     frame.
     """
     W, frames, frame_of = placed.W, placed.frames, placed.frame_of
-    reach = REACH_FACTOR * _size(tree, [])
     placements = {tree.root: LinkPlacement(0, _inverse(W[0]))}
     for j, joint in enumerate(tree.moving, start=1):
         f = frame_of[j]
@@ -353,7 +353,7 @@ def _link_placements(tree: _Tree, placed: _Placed, merge_fixed: bool, tol: float
             placements[name] = LinkPlacement(body, offset)
             continue
         with place(f"the frame of link '{name}'"):
-            constants = _decompose(offset, tol, reach)
+            constants = _decompose(offset, tol, placed.reach)
         W.append(W[body] @ mdh_matrix(*constants))
         frames.append((body, 2, constants))
         placements[name] = LinkPlacement(len(frames), _inverse(W[-1]) @ tree.pose[name])

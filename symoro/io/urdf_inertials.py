@@ -27,7 +27,7 @@ import sympy
 from symoro.core.parallel_axis import inertia_about_origin
 from symoro.io.urdf import UrdfInertial
 from symoro.io.urdf_mapping import LinkPlacement
-from symoro.io.urdf_numbers import _Numbers, _snap_length, _tidy, _zero, place
+from symoro.io.urdf_numbers import _ROUND_OFF, _Numbers, _snap_length, _tidy, _zero, place
 from symoro.io.urdf_tree import _Tree
 from symoro.robot import DRIVE_FIELDS, DYNAMIC_FIELDS, INERTIA_FIELDS, MOMENT_FIELDS, WRENCH_FIELDS
 
@@ -66,15 +66,10 @@ def _frame_inertials(tree: _Tree, nf: int, placements: dict[str, LinkPlacement],
     return mass, moment, inertia
 
 
-#: A moment of inertia this small relative to the largest is the round-off of turning the
-#: tensor (a point mass's, or a rod's about its axis).
-_ROUND_OFF = 1e-15
-
-
 def _inertia_values(J: np.ndarray, m: float, tol: float) -> list[float]:
     """XX … ZZ of a frame: zero below ``m tol²`` (the mass at a distance tol: round-off of
     the frame's placement), products zero below ``tol`` times the moments, moments below
-    :data:`_ROUND_OFF` times the largest."""
+    the round-off of turning the tensor (``_ROUND_OFF`` times the largest)."""
     scale = max(abs(J[0, 0]), abs(J[1, 1]), abs(J[2, 2]))
     scale = 0.0 if scale <= m * tol * tol else scale
     return [_zero(J[row, col], scale == 0 or abs(J[row, col]) <= (

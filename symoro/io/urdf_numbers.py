@@ -32,7 +32,8 @@ from symoro.robot import indexed_name
 __all__: list[str] = []
 
 _E1, _E2, _E3 = np.eye(3)
-#: An entry of a rotation this close to 0 is the round-off of products of sines and cosines.
+#: An entry of a rotation (or of a turned tensor, relative to its largest) this close to 0 is
+#: the round-off of products of sines and cosines.
 _ROUND_OFF = 1e-15
 
 # why a context variable: the snapping happens deep in the geometry (common normals,

@@ -32,15 +32,22 @@ from symoro.io.urdf_numbers import _E1, _frame_with_z, _inverse
 __all__: list[str] = []
 
 
-def _motion(joint: UrdfJoint, value: float) -> np.ndarray:
-    """The joint's own motion at a position (for locked joints)."""
-    if not joint.moving or value == 0:
+def _axis_motion(prismatic: bool, axis: np.ndarray, value: float) -> np.ndarray:
+    """A turn about (or a slide along) a unit axis through the origin by ``value``."""
+    if value == 0:
         return np.eye(4)
     B = np.eye(4)
-    B[:3, :3] = _frame_with_z(joint.axis, _E1)
-    kind = "Tz" if joint.type == "prismatic" else "Rz"
-    motion: np.ndarray = B @ numeric_transform([(kind, value)]) @ _inverse(B)
+    B[:3, :3] = _frame_with_z(axis, _E1)
+    motion: np.ndarray = (B @ numeric_transform([("Tz" if prismatic else "Rz", value)])
+                          @ _inverse(B))
     return motion
+
+
+def _motion(joint: UrdfJoint, value: float) -> np.ndarray:
+    """The joint's own motion at a position (for locked joints)."""
+    if not joint.moving:
+        return np.eye(4)
+    return _axis_motion(joint.type == "prismatic", joint.axis, value)
 
 
 @dataclass

@@ -176,7 +176,6 @@ def compare_with_mujoco(source: str, mapping: sm.UrdfMapping, seed: int) -> dict
         A = inm.numeric({s.name: state.values[s.name] for s in inm.inputs})
         joints = list(robot.moving_joints)
         rows = [state.index[j] for j in joints]
-        offset = 6 if robot.is_floating else 0
         if robot.is_floating:
             rows = [vadr + k for k in range(6)] + rows
             A = A.copy()
@@ -188,7 +187,6 @@ def compare_with_mujoco(source: str, mapping: sm.UrdfMapping, seed: int) -> dict
         theirs = M[np.ix_(rows, rows)]
         errors["inertia"] = max(errors["inertia"], float(
             np.abs(A - theirs).max() / max(1.0, np.abs(theirs).max())))
-        del offset
     return errors
 
 
